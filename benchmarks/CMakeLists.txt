@@ -1,0 +1,7 @@
+# Benchmark executables: each prints a table and writes CSV (see README).
+get_filename_component(PPI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_executable(bench_registration bench_registration.cpp)
+target_link_libraries(bench_registration PRIVATE pcl_penalty_icp::pcl_penalty_icp pcl_io pcl_filters)
+target_compile_options(bench_registration PRIVATE ${PPI_WARNINGS})
+target_compile_definitions(bench_registration PRIVATE PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}")

@@ -1,0 +1,33 @@
+/**
+ * \file frame_sync.h
+ * \brief Time synchronisation of GNSS and IMU streams to scan stamps.
+ */
+#pragma once
+
+#include <pcl_penalty_icp/io/frame.h>
+
+#include <optional>
+#include <vector>
+
+namespace pcl_penalty_icp {
+namespace io {
+
+/** \brief Checks that stamps are finite and strictly increasing; throws
+ * std::runtime_error naming `what` and the first offending index otherwise. */
+void
+checkMonotonic(const std::vector<double>& stamps, const std::string& what);
+
+/** \brief The fix nearest to `stamp` if it lies within `max_dt` seconds (a dropout
+ * otherwise). `fixes` must be sorted by stamp. Fixes with status NoFix are skipped. */
+std::optional<GnssFix>
+nearestFix(const std::vector<GnssFix>& fixes, double stamp, double max_dt = 0.11);
+
+/** \brief The orientation at `stamp`, slerped between the two bracketing samples when
+ * both lie within `max_gap` seconds of it; none otherwise. `samples` sorted by stamp. */
+std::optional<ImuSample>
+interpolateImu(const std::vector<ImuSample>& samples,
+               double stamp,
+               double max_gap = 0.25);
+
+} // namespace io
+} // namespace pcl_penalty_icp

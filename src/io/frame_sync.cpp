@@ -1,0 +1,99 @@
+#include <pcl_penalty_icp/io/dataset.h>
+#include <pcl_penalty_icp/io/frame_sync.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pcl_penalty_icp {
+namespace io {
+
+std::string
+DatasetInfo::summary() const
+{
+  std::ostringstream s;
+  s << "dataset:   " << kind << " at " << path << "\n"
+    << "scans:     " << num_scans << "\n"
+    << "GNSS:      " << num_gnss << " records\n"
+    << "IMU:       " << num_imu << " records\n";
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << "time span: " << first_stamp << " .. " << last_stamp << " s ("
+    << (last_stamp - first_stamp) << " s)\n";
+  return s.str();
+}
+
+void
+checkMonotonic(const std::vector<double>& stamps, const std::string& what)
+{
+  for (std::size_t i = 0; i < stamps.size(); ++i) {
+    if (!std::isfinite(stamps[i]))
+      throw std::runtime_error(what + ": stamp " + std::to_string(i) + " is not finite");
+    if (i > 0 && !(stamps[i] > stamps[i - 1])) {
+      std::ostringstream s;
+      s.precision(17);
+      s << what << ": stamps out of order at record " << i << " (" << stamps[i]
+        << " after " << stamps[i - 1] << ")";
+      throw std::runtime_error(s.str());
+    }
+  }
+}
+
+std::optional<GnssFix>
+nearestFix(const std::vector<GnssFix>& fixes, double stamp, double max_dt)
+{
+  auto it = std::lower_bound(fixes.begin(), fixes.end(), stamp,
+                             [](const GnssFix& f, double t) { return f.stamp < t; });
+  const GnssFix* best = nullptr;
+  double best_dt = max_dt;
+  auto consider = [&](auto candidate) {
+    for (; candidate >= fixes.begin() && candidate < fixes.end();) {
+      if (candidate->status != GnssStatus::NoFix) {
+        const double dt = std::abs(candidate->stamp - stamp);
+        if (dt <= best_dt) {
+          best_dt = dt;
+          best = &*candidate;
+        }
+      }
+      break;
+    }
+  };
+  consider(it);
+  if (it != fixes.begin())
+    consider(it - 1);
+  if (!best)
+    return std::nullopt;
+  return *best;
+}
+
+std::optional<ImuSample>
+interpolateImu(const std::vector<ImuSample>& samples, double stamp, double max_gap)
+{
+  if (samples.empty())
+    return std::nullopt;
+  auto hi = std::lower_bound(samples.begin(), samples.end(), stamp,
+                             [](const ImuSample& s, double t) { return s.stamp < t; });
+  if (hi != samples.end() && hi->stamp == stamp)
+    return *hi;
+  if (hi == samples.begin() || hi == samples.end()) {
+    // Outside the stream: accept the end sample only when it is close enough.
+    const ImuSample& end = (hi == samples.begin()) ? samples.front() : samples.back();
+    if (std::abs(end.stamp - stamp) <= 0.5 * max_gap)
+      return end;
+    return std::nullopt;
+  }
+  const ImuSample& a = *(hi - 1);
+  const ImuSample& b = *hi;
+  if (stamp - a.stamp > max_gap || b.stamp - stamp > max_gap)
+    return std::nullopt;
+  const double u = (stamp - a.stamp) / (b.stamp - a.stamp);
+  ImuSample out;
+  out.stamp = stamp;
+  out.orientation = a.orientation.slerp(u, b.orientation).normalized();
+  out.rpy_stddev = (1.0 - u) * a.rpy_stddev + u * b.rpy_stddev;
+  return out;
+}
+
+} // namespace io
+} // namespace pcl_penalty_icp

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests read the shared real data through ../shared/data from the project root.
+get_filename_component(PPI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+# ppi_add_test(<name> <source> LIBS <targets...>)
+function(ppi_add_test name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${PPI_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}"
+    PPI_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    PPI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+foreach(module core io sim mapper eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
