@@ -7,6 +7,11 @@ set(PPI_NEEDS_YAMLCPP ON CACHE INTERNAL "")
 add_library(pcl_penalty_icp_io
   frame_sync.cpp
   atomic_file.cpp
+  text_table.cpp
+  trajectory_io.cpp
+  cloud_io.cpp
+  native_dataset_writer.cpp
+  native_dataset_reader.cpp
 )
 add_library(pcl_penalty_icp::io ALIAS pcl_penalty_icp_io)
 target_include_directories(pcl_penalty_icp_io PUBLIC

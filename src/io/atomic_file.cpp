@@ -17,10 +17,11 @@ writeFileAtomically(const std::string& path,
   namespace fs = std::filesystem;
   const fs::path target(path);
   std::random_device rd;
-  const std::string tmp = (target.parent_path() / ("." + target.filename().string() +
-                                                   ".tmp" + std::to_string(::getpid()) +
-                                                   "_" + std::to_string(rd())))
-                              .string();
+  const std::string tmp
+      = (target.parent_path()
+         / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "_"
+            + std::to_string(rd())))
+            .string();
   try {
     write(tmp);
     if (!fs::exists(tmp))

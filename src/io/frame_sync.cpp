@@ -29,7 +29,8 @@ checkMonotonic(const std::vector<double>& stamps, const std::string& what)
 {
   for (std::size_t i = 0; i < stamps.size(); ++i) {
     if (!std::isfinite(stamps[i]))
-      throw std::runtime_error(what + ": stamp " + std::to_string(i) + " is not finite");
+      throw std::runtime_error(what + ": stamp " + std::to_string(i)
+                               + " is not finite");
     if (i > 0 && !(stamps[i] > stamps[i - 1])) {
       std::ostringstream s;
       s.precision(17);
@@ -43,7 +44,9 @@ checkMonotonic(const std::vector<double>& stamps, const std::string& what)
 std::optional<GnssFix>
 nearestFix(const std::vector<GnssFix>& fixes, double stamp, double max_dt)
 {
-  auto it = std::lower_bound(fixes.begin(), fixes.end(), stamp,
+  auto it = std::lower_bound(fixes.begin(),
+                             fixes.end(),
+                             stamp,
                              [](const GnssFix& f, double t) { return f.stamp < t; });
   const GnssFix* best = nullptr;
   double best_dt = max_dt;
@@ -72,7 +75,9 @@ interpolateImu(const std::vector<ImuSample>& samples, double stamp, double max_g
 {
   if (samples.empty())
     return std::nullopt;
-  auto hi = std::lower_bound(samples.begin(), samples.end(), stamp,
+  auto hi = std::lower_bound(samples.begin(),
+                             samples.end(),
+                             stamp,
                              [](const ImuSample& s, double t) { return s.stamp < t; });
   if (hi != samples.end() && hi->stamp == stamp)
     return *hi;

@@ -1,0 +1,323 @@
+#include <pcl_penalty_icp/io/cloud_io.h>
+#include <pcl_penalty_icp/io/frame_sync.h>
+#include <pcl_penalty_icp/io/native_dataset.h>
+
+#include "native_format.h"
+#include "text_table.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace pcl_penalty_icp {
+namespace io {
+
+using detail::at;
+using detail::parseDouble;
+using detail::parseInt;
+
+namespace {
+
+/// Reads a fixed-length numeric YAML sequence; throws naming the manifest and key.
+std::vector<double>
+readVector(const YAML::Node& node, std::size_t n, const std::string& where)
+{
+  if (!node.IsSequence() || node.size() != n)
+    throw std::runtime_error(where + ": expected a list of " + std::to_string(n)
+                             + " numbers");
+  std::vector<double> v;
+  for (const auto& e : node) {
+    const double x = e.as<double>();
+    if (!std::isfinite(x))
+      throw std::runtime_error(where + ": value is not finite");
+    v.push_back(x);
+  }
+  return v;
+}
+
+/// True for an uncommented header row (accepted as the first row of a CSV).
+bool
+isHeaderRow(const detail::TextLine& line, const char* header, bool first)
+{
+  return first && line.text == header;
+}
+
+std::vector<GnssFix>
+readGnssCsv(const std::string& path)
+{
+  std::vector<GnssFix> fixes;
+  static const char* names[]
+      = {"stamp", "e", "n", "u", "c_ee", "c_en", "c_eu", "c_nn", "c_nu", "c_uu"};
+  const auto lines = detail::readTextLines(path);
+  for (std::size_t r = 0; r < lines.size(); ++r) {
+    if (isHeaderRow(lines[r], native::kGnssHeader, r == 0))
+      continue;
+    const std::string where = at(path, lines[r].number);
+    const auto f = detail::splitExactly(lines[r].text, ',', 11, where);
+    double v[10];
+    for (int k = 0; k < 10; ++k)
+      v[k] = parseDouble(f[k], where, names[k]);
+    GnssFix fix;
+    fix.stamp = v[0];
+    fix.position_enu << v[1], v[2], v[3];
+    fix.covariance << v[4], v[5], v[6], v[5], v[7], v[8], v[6], v[8], v[9];
+    if (v[4] < 0 || v[7] < 0 || v[9] < 0)
+      throw std::runtime_error(where + ": negative variance in the covariance");
+    const long long status = parseInt(f[10], where, "status");
+    if (status < -1 || status > 2)
+      throw std::runtime_error(where + ": status " + std::to_string(status)
+                               + " is not one of -1 (no fix), 0, 1, 2 (RTK fixed)");
+    fix.status = static_cast<GnssStatus>(status);
+    fixes.push_back(fix);
+  }
+  return fixes;
+}
+
+std::vector<ImuSample>
+readImuCsv(const std::string& path)
+{
+  std::vector<ImuSample> samples;
+  static const char* names[]
+      = {"stamp", "qw", "qx", "qy", "qz", "sd_roll", "sd_pitch", "sd_yaw"};
+  const auto lines = detail::readTextLines(path);
+  for (std::size_t r = 0; r < lines.size(); ++r) {
+    if (isHeaderRow(lines[r], native::kImuHeader, r == 0))
+      continue;
+    const std::string where = at(path, lines[r].number);
+    const auto f = detail::splitExactly(lines[r].text, ',', 8, where);
+    double v[8];
+    for (int k = 0; k < 8; ++k)
+      v[k] = parseDouble(f[k], where, names[k]);
+    ImuSample s;
+    s.stamp = v[0];
+    Eigen::Quaterniond q(v[1], v[2], v[3], v[4]);
+    if (std::abs(q.norm() - 1.0) > 1e-3)
+      throw std::runtime_error(where + ": quaternion is not unit (norm "
+                               + std::to_string(q.norm()) + ")");
+    s.orientation = std::abs(q.norm() - 1.0) < 1e-15 ? q : q.normalized();
+    s.rpy_stddev << v[5], v[6], v[7];
+    if ((s.rpy_stddev.array() < 0).any())
+      throw std::runtime_error(where + ": negative standard deviation");
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+void
+checkCount(const YAML::Node& counts,
+           const char* key,
+           std::size_t actual,
+           const std::string& manifest,
+           const std::string& file)
+{
+  if (!counts || !counts[key])
+    return;
+  const auto expected = counts[key].as<std::size_t>();
+  if (expected != actual)
+    throw std::runtime_error(file + ": has " + std::to_string(actual) + " records but "
+                             + manifest + " says counts." + key + " = "
+                             + std::to_string(expected) + " (truncated dataset?)");
+}
+
+} // namespace
+
+bool
+NativeDataset::looksLike(const std::string& dir)
+{
+  std::error_code ec;
+  return fs::is_regular_file(fs::path(dir) / native::kManifest, ec);
+}
+
+std::shared_ptr<NativeDataset>
+NativeDataset::open(const std::string& dir_str)
+{
+  const fs::path dir(dir_str);
+  const std::string manifest = (dir / native::kManifest).string();
+  if (!fs::is_directory(dir))
+    throw std::runtime_error(dir_str + ": not a folder");
+  if (!fs::is_regular_file(manifest))
+    throw std::runtime_error(manifest
+                             + ": missing (not a pcl_penalty_icp dataset, or "
+                               "an unfinished one)");
+  std::shared_ptr<NativeDataset> ds(new NativeDataset);
+  YAML::Node m;
+  try {
+    m = YAML::LoadFile(manifest);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(manifest + ": malformed YAML: " + e.what());
+  }
+  try {
+    if (!m.IsMap() || !m["format"]
+        || m["format"].as<std::string>() != native::kFormatName)
+      throw std::runtime_error(std::string("'format' is not ") + native::kFormatName);
+    const int version = m["version"] ? m["version"].as<int>() : -1;
+    if (version != native::kFormatVersion)
+      throw std::runtime_error("unsupported version " + std::to_string(version)
+                               + " (this reader reads "
+                               + std::to_string(native::kFormatVersion) + ")");
+    ds->name_ = m["name"] ? m["name"].as<std::string>() : std::string();
+    ds->preset_ = m["preset"] ? m["preset"].as<std::string>() : std::string();
+    ds->seed_ = m["seed"] ? m["seed"].as<std::uint64_t>() : 0;
+    if (const auto ex = m["extrinsics"]) {
+      if (ex["T_scan_imu"]) {
+        const auto v = readVector(ex["T_scan_imu"], 16, "extrinsics.T_scan_imu");
+        Eigen::Matrix4d T;
+        for (int k = 0; k < 16; ++k)
+          T(k / 4, k % 4) = v[k];
+        ds->info_.extrinsics.T_scan_imu.matrix() = T;
+      }
+      if (ex["gnss_lever_arm_scan"]) {
+        const auto v = readVector(
+            ex["gnss_lever_arm_scan"], 3, "extrinsics.gnss_lever_arm_scan");
+        ds->info_.extrinsics.gnss_lever_arm_scan << v[0], v[1], v[2];
+      }
+    }
+    if (m["enu_origin"]) {
+      const auto v = readVector(m["enu_origin"], 3, "enu_origin");
+      ds->info_.enu_origin_lat_lon_alt = Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+    if (m["sensor"]) {
+      if (!m["sensor"].IsMap())
+        throw std::runtime_error("'sensor' is not a map");
+      for (const auto& kv : m["sensor"])
+        ds->sensor_[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(manifest + ": " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(manifest + ": " + e.what());
+  }
+
+  // scans.csv
+  const std::string scans_csv = (dir / native::kScans).string();
+  const auto lines = detail::readTextLines(scans_csv);
+  for (std::size_t r = 0; r < lines.size(); ++r) {
+    if (isHeaderRow(lines[r], native::kScansHeader, r == 0))
+      continue;
+    const std::string where = at(scans_csv, lines[r].number);
+    const auto f = detail::splitExactly(lines[r].text, ',', 3, where);
+    const long long index = parseInt(f[0], where, "index");
+    if (index != static_cast<long long>(ds->scan_stamps_.size()))
+      throw std::runtime_error(where + ": index " + f[0] + ", expected "
+                               + std::to_string(ds->scan_stamps_.size()));
+    ds->scan_stamps_.push_back(parseDouble(f[1], where, "stamp"));
+    if (f[2].empty())
+      throw std::runtime_error(where + ": empty file name");
+    const fs::path file = dir / f[2];
+    if (!fs::is_regular_file(file))
+      throw std::runtime_error(where + ": scan file " + file.string() + " is missing");
+    ds->scan_files_.push_back(file.string());
+  }
+  checkMonotonic(ds->scan_stamps_, scans_csv);
+
+  const std::string gnss_csv = (dir / native::kGnss).string();
+  const std::string imu_csv = (dir / native::kImu).string();
+  ds->gnss_ = readGnssCsv(gnss_csv);
+  ds->imu_ = readImuCsv(imu_csv);
+  std::vector<double> t;
+  for (const auto& f : ds->gnss_)
+    t.push_back(f.stamp);
+  checkMonotonic(t, gnss_csv);
+  t.clear();
+  for (const auto& s : ds->imu_)
+    t.push_back(s.stamp);
+  checkMonotonic(t, imu_csv);
+
+  const fs::path gt = dir / native::kGroundTruth;
+  if (fs::exists(gt))
+    ds->ground_truth_ = readTum(gt.string());
+
+  const YAML::Node counts = m["counts"];
+  try {
+    checkCount(counts, "scans", ds->scan_stamps_.size(), manifest, scans_csv);
+    checkCount(counts, "gnss", ds->gnss_.size(), manifest, gnss_csv);
+    checkCount(counts, "imu", ds->imu_.size(), manifest, imu_csv);
+    checkCount(counts, "ground_truth", ds->ground_truth_.size(), manifest, gt.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(manifest + ": bad 'counts': " + e.what());
+  }
+
+  DatasetInfo& info = ds->info_;
+  info.kind = "pcl_penalty_icp dataset";
+  info.path = dir_str;
+  info.num_scans = ds->scan_stamps_.size();
+  info.num_gnss = ds->gnss_.size();
+  info.num_imu = ds->imu_.size();
+  if (!ds->scan_stamps_.empty()) {
+    info.first_stamp = ds->scan_stamps_.front();
+    info.last_stamp = ds->scan_stamps_.back();
+  }
+  return ds;
+}
+
+const DatasetInfo&
+NativeDataset::info() const
+{
+  return info_;
+}
+
+Frame
+NativeDataset::frame(std::size_t i) const
+{
+  if (i >= scan_files_.size())
+    throw std::out_of_range("NativeDataset::frame: index " + std::to_string(i)
+                            + " out of range (" + std::to_string(scan_files_.size())
+                            + " scans in " + info_.path + ")");
+  Frame f;
+  f.index = i;
+  f.stamp = scan_stamps_[i];
+  f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
+  loadScanPcd(scan_files_[i], *f.scan, f.point_time);
+  f.gnss = nearestFix(gnss_, f.stamp);
+  f.imu = interpolateImu(imu_, f.stamp);
+  return f;
+}
+
+const std::vector<GnssFix>&
+NativeDataset::gnss() const
+{
+  return gnss_;
+}
+
+const std::vector<ImuSample>&
+NativeDataset::imu() const
+{
+  return imu_;
+}
+
+const std::vector<StampedPose>&
+NativeDataset::groundTruth() const
+{
+  return ground_truth_;
+}
+
+const std::string&
+NativeDataset::name() const
+{
+  return name_;
+}
+
+const std::string&
+NativeDataset::preset() const
+{
+  return preset_;
+}
+
+std::uint64_t
+NativeDataset::seed() const
+{
+  return seed_;
+}
+
+const std::map<std::string, std::string>&
+NativeDataset::sensor() const
+{
+  return sensor_;
+}
+
+} // namespace io
+} // namespace pcl_penalty_icp
