@@ -10,6 +10,8 @@ add_library(pcl_penalty_icp_io
   text_table.cpp
   trajectory_io.cpp
   cloud_io.cpp
+  gnss_status.cpp
+  enu.cpp
   native_dataset_writer.cpp
   native_dataset_reader.cpp
 )
