@@ -12,6 +12,11 @@ add_library(pcl_penalty_icp_io
   cloud_io.cpp
   gnss_status.cpp
   enu.cpp
+  kitti_bin.cpp
+  kitti_raw_format.cpp
+  scan_files.cpp
+  kitti_raw_dataset.cpp
+  scan_folder_dataset.cpp
   native_dataset_writer.cpp
   native_dataset_reader.cpp
 )

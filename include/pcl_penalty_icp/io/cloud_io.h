@@ -31,6 +31,19 @@ void loadScanPcd(const std::string& path,
                  pcl::PointCloud<pcl::PointXYZI>& scan,
                  std::vector<float>& point_time);
 
+/** \brief Reads a KITTI velodyne scan: little-endian float32 records x y z
+ * reflectance, 16 bytes per point. Throws std::runtime_error naming `path` when the
+ * file is missing or its size is not a multiple of 16 bytes (truncated). */
+void loadKittiBin(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& scan);
+
+/** \brief Writes a scan in the KITTI .bin layout, atomically. */
+void saveKittiBin(const std::string& path, const pcl::PointCloud<pcl::PointXYZI>& scan);
+
+/** \brief Reads a scan by extension: `.bin` (KITTI) or `.pcd`; throws otherwise. */
+void loadScanFile(const std::string& path,
+                  pcl::PointCloud<pcl::PointXYZI>& scan,
+                  std::vector<float>& point_time);
+
 /** \brief Writes any PCL cloud as binary PCD, every field of PointT kept (normals,
  * curvature, intensity...). Instantiated for PointXYZ, PointXYZI, PointNormal and
  * PointXYZINormal. Throws std::runtime_error naming `path`. */

@@ -1,0 +1,50 @@
+/**
+ * \file scan_folder_dataset.h
+ * \brief Reader of a plain folder of scans (KITTI `.bin` or `.pcd`), no GNSS or IMU:
+ *        the input of baseline mapping with a constant-velocity prior.
+ *
+ * Scans are the `.bin` or `.pcd` files directly in DIR, sorted by name (one kind only).
+ * Stamps come from `DIR/timestamps.txt`, else from `DIR/../timestamps.txt` (the KITTI
+ * `velodyne_points/{data,timestamps.txt}` layout), one per scan, KITTI date-time or
+ * seconds; without either, scan i is stamped i * scan_period.
+ */
+#pragma once
+
+#include <pcl_penalty_icp/io/dataset.h>
+
+namespace pcl_penalty_icp {
+namespace io {
+
+/** \brief Folder-of-scans reader (scans read lazily in frame()). */
+class ScanFolderDataset : public Dataset
+{
+public:
+  /** \brief Opens DIR. Throws std::runtime_error naming DIR when it holds no scans or
+   * both kinds, or naming the timestamps file when its count disagrees. */
+  static std::shared_ptr<ScanFolderDataset> open(const std::string& dir,
+                                                 double scan_period = 0.1);
+
+  /** \brief True when DIR directly holds at least one `.bin` or `.pcd` file. */
+  static bool looksLike(const std::string& dir);
+
+  const DatasetInfo& info() const override;
+  Frame frame(std::size_t i) const override;
+  const std::vector<GnssFix>& gnss() const override;
+  const std::vector<ImuSample>& imu() const override;
+
+  /** \brief Where the stamps came from: a timestamps file path, or "" when they are
+   * index * scan_period. */
+  const std::string& stampSource() const;
+
+private:
+  ScanFolderDataset() = default;
+  DatasetInfo info_;
+  std::string stamp_source_;
+  std::vector<double> scan_stamps_;
+  std::vector<std::string> scan_files_;
+  std::vector<GnssFix> gnss_;  // always empty
+  std::vector<ImuSample> imu_; // always empty
+};
+
+} // namespace io
+} // namespace pcl_penalty_icp
