@@ -18,6 +18,7 @@ add_library(pcl_penalty_icp_io
   kitti_raw_dataset.cpp
   scan_folder_dataset.cpp
   rosbag_detect.cpp
+  open_dataset.cpp
   native_dataset_writer.cpp
   native_dataset_reader.cpp
 )
