@@ -25,13 +25,16 @@ find_package(OpenMP)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(PPI_WARNINGS -Wall -Wextra)
+# -Wno-array-bounds: GCC 12 false positive inside Eigen SSE loads instantiated by
+# PCL's own TransformationEstimationSVD (pcl::IterativeClosestPoint's default).
+set(PPI_WARNINGS -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 
 # ---------------------------------------------------------------------------
 # Registration library (the part a PCL user takes alone): PCL, Eigen, FLANN.
 add_library(pcl_penalty_icp
   src/penalty.cpp
   src/robust_kernel.cpp
+  src/normal_equations.cpp
   src/target_gaussians.cpp
   src/transformation_estimation_point_to_gaussian.cpp
   src/penalty_icp.cpp)

@@ -1,0 +1,320 @@
+#pragma once
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace pcl_penalty_icp {
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::
+    PenaltyIterativeClosestPoint()
+: penalties_(pcl::make_shared<Penalties>())
+{
+  reg_name_ = "PenaltyIterativeClosestPoint";
+  estimator_ = pcl::make_shared<Estimator>();
+  transformation_estimation_ = estimator_;
+  correspondence_estimation_ =
+      pcl::make_shared<CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setInputSource(
+    const PointCloudSourceConstPtr& cloud)
+{
+  Base::setInputSource(cloud);
+  source_gaussians_dirty_ = true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setInputTarget(
+    const PointCloudTargetConstPtr& cloud)
+{
+  Base::setInputTarget(cloud);
+  if (cloud && cloud->empty()) {
+    // Registration refuses an empty target and would keep the previous one; keep the
+    // empty one instead so that align() fails cleanly and reports the guess.
+    target_ = cloud;
+    this->target_cloud_updated_ = true;
+  }
+  // pcl::IterativeClosestPoint inspects PointSource here; the target's own fields count.
+  target_has_normals_ = pcl::traits::has_normal_v<PointTarget>;
+  target_gaussians_dirty_ = true;
+  target_gaussians_supplied_ = false;
+  target_gaussians_.reset();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setTargetGaussians(
+    const PointGaussiansConstPtr& gaussians)
+{
+  target_gaussians_ = gaussians;
+  target_gaussians_supplied_ = static_cast<bool>(gaussians);
+  target_gaussians_dirty_ = !gaussians;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::
+    setGaussianEstimationParams(const GaussianEstimationParams& params)
+{
+  gaussian_params_ = params;
+  if (!target_gaussians_supplied_)
+    target_gaussians_dirty_ = true;
+  source_gaussians_dirty_ = true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setPenalties(
+    const Penalties& penalties)
+{
+  penalties_ = pcl::make_shared<Penalties>(penalties);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+bool
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareTargetGaussians()
+{
+  if (target_gaussians_supplied_) {
+    if (!target_gaussians_ || target_gaussians_->size() != target_->size()) {
+      PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] %zu target Gaussians "
+                "given for %zu target points.\n",
+                getClassName().c_str(),
+                target_gaussians_ ? target_gaussians_->size() : std::size_t(0),
+                target_->size());
+      return false;
+    }
+    return true;
+  }
+  if (!target_gaussians_dirty_ && target_gaussians_ &&
+      target_gaussians_->size() == target_->size())
+    return true;
+  auto g = pcl::make_shared<PointGaussians>();
+  // The target tree Registration::initCompute built for the correspondence search.
+  if (tree_ && tree_->getInputCloud() == target_)
+    computePointGaussians(*target_, *tree_, gaussian_params_, *g);
+  else
+    computePointGaussians<PointTarget>(target_, gaussian_params_, *g);
+  target_gaussians_ = g;
+  target_gaussians_dirty_ = false;
+  return true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimator()
+{
+  effective_scale_ = scale_;
+  if (!(effective_scale_ > 0.0)) {
+    const double l1 = target_gaussians_ ? medianSmallestEigenvalue(*target_gaussians_)
+                                        : 0.0;
+    effective_scale_ = l1 > 0.0 ? 1.0 / l1 : 1.0 / (0.03 * 0.03);
+  }
+  if (!estimator_ || transformation_estimation_ != estimator_)
+    return; // the caller replaced the estimator: nothing of ours to configure
+  estimator_->setCostMode(mode_);
+  estimator_->setScale(effective_scale_);
+  estimator_->setRobustKernel(kernel_);
+  estimator_->setTargetGaussians(target_gaussians_);
+  estimator_->setPenalties(penalties_);
+  if (mode_ == CostMode::GaussianToGaussian) {
+    if (source_gaussians_dirty_ || !source_gaussians_ ||
+        source_gaussians_->size() != input_->size()) {
+      auto g = pcl::make_shared<PointGaussians>();
+      computePointGaussians<PointSource>(input_, gaussian_params_, *g);
+      source_gaussians_ = g;
+      source_gaussians_dirty_ = false;
+    }
+    estimator_->setSourceGaussians(source_gaussians_);
+  }
+  else
+    estimator_->setSourceGaussians(nullptr);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::fail(
+    PointCloudSource& output, const Matrix4& guess, const char* why)
+{
+  PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] %s\n",
+            getClassName().c_str(),
+            why);
+  convergence_criteria_->setConvergenceState(
+      pcl::registration::DefaultConvergenceCriteria<
+          Scalar>::CONVERGENCE_CRITERIA_NO_CORRESPONDENCES);
+  converged_ = false;
+  final_transformation_ = guess;
+  output = *input_;
+  this->transformCloud(*input_, output, guess);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransformation(
+    PointCloudSource& output, const Matrix4& guess)
+{
+  nr_iterations_ = 0;
+  converged_ = false;
+  trace_.clear();
+  final_hessian_.setZero();
+  final_transformation_ = guess;
+  transformation_ = Matrix4::Identity();
+
+  if (!target_ || target_->size() < min_target_points_)
+    return fail(output, guess, "Target cloud is empty or too small.");
+  if (!guess.allFinite())
+    return fail(output, guess, "Initial guess is not finite.");
+  if (!prepareTargetGaussians())
+    return fail(output, guess, "Target Gaussians do not match the target.");
+  configureEstimator();
+
+  // Non-finite source points are left out of the correspondence search.
+  pcl::IndicesPtr finite(new pcl::Indices);
+  finite->reserve(input_->size());
+  for (std::size_t i = 0; i < input_->size(); ++i) {
+    const auto& p = (*input_)[i];
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      finite->push_back(static_cast<pcl::index_t>(i));
+  }
+  if (finite->size() < min_number_correspondences_)
+    return fail(output, guess, "Source cloud has too few finite points.");
+
+  PointCloudSourcePtr input_transformed(new PointCloudSource);
+  input_transformed->resize(input_->size());
+  *input_transformed = *input_;
+  if (guess != Matrix4::Identity())
+    this->transformCloud(*input_, *input_transformed, guess);
+
+  this->determineRequiredBlobData();
+  pcl::PCLPointCloud2::Ptr target_blob(new pcl::PCLPointCloud2);
+  if (need_target_blob_)
+    pcl::toPCLPointCloud2(*target_, *target_blob);
+
+  correspondence_estimation_->setInputTarget(target_);
+  if (correspondence_estimation_->requiresTargetNormals())
+    correspondence_estimation_->setTargetNormals(target_blob);
+  for (auto& rej : correspondence_rejectors_) {
+    if (rej->requiresTargetPoints())
+      rej->setTargetPoints(target_blob);
+    if (rej->requiresTargetNormals() && target_has_normals_)
+      rej->setTargetNormals(target_blob);
+  }
+
+  convergence_criteria_->setMaximumIterations(max_iterations_);
+  convergence_criteria_->setRelativeMSE(euclidean_fitness_epsilon_);
+  convergence_criteria_->setTranslationThreshold(transformation_epsilon_);
+  if (transformation_rotation_epsilon_ > 0)
+    convergence_criteria_->setRotationThreshold(transformation_rotation_epsilon_);
+  else
+    convergence_criteria_->setRotationThreshold(1.0 - transformation_epsilon_);
+
+  using CC = pcl::registration::DefaultConvergenceCriteria<Scalar>;
+  do {
+    pcl::PCLPointCloud2::Ptr input_transformed_blob;
+    if (need_source_blob_) {
+      input_transformed_blob.reset(new pcl::PCLPointCloud2);
+      pcl::toPCLPointCloud2(*input_transformed, *input_transformed_blob);
+    }
+    previous_transformation_ = transformation_;
+
+    // 1. correspondences on the transformed source
+    correspondence_estimation_->setInputSource(input_transformed);
+    correspondence_estimation_->setIndicesSource(finite);
+    if (correspondence_estimation_->requiresSourceNormals())
+      correspondence_estimation_->setSourceNormals(input_transformed_blob);
+    if (use_reciprocal_correspondence_)
+      correspondence_estimation_->determineReciprocalCorrespondences(
+          *correspondences_, corr_dist_threshold_);
+    else
+      correspondence_estimation_->determineCorrespondences(*correspondences_,
+                                                           corr_dist_threshold_);
+
+    // 2. rejectors, chained
+    pcl::CorrespondencesPtr temp(new pcl::Correspondences(*correspondences_));
+    for (std::size_t i = 0; i < correspondence_rejectors_.size(); ++i) {
+      auto& rej = correspondence_rejectors_[i];
+      if (rej->requiresSourcePoints())
+        rej->setSourcePoints(input_transformed_blob);
+      if (rej->requiresSourceNormals() && source_has_normals_)
+        rej->setSourceNormals(input_transformed_blob);
+      rej->setInputCorrespondences(temp);
+      rej->getCorrespondences(*correspondences_);
+      if (i < correspondence_rejectors_.size() - 1)
+        *temp = *correspondences_;
+    }
+
+    // 3. minimum count
+    if (correspondences_->size() < min_number_correspondences_) {
+      PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] Not enough "
+                "correspondences found (%zu < %u). Relax your threshold parameters.\n",
+                getClassName().c_str(),
+                correspondences_->size(),
+                min_number_correspondences_);
+      convergence_criteria_->setConvergenceState(
+          CC::CONVERGENCE_CRITERIA_NO_CORRESPONDENCES);
+      converged_ = false;
+      break;
+    }
+
+    // 4. estimate on the transformed source (penalties placed with the current pose)
+    if (transformation_estimation_ == estimator_)
+      estimator_->setCurrentTransformation(final_transformation_.template cast<double>());
+    transformation_estimation_->estimateRigidTransformation(
+        *input_transformed, *target_, *correspondences_, transformation_);
+
+    IterationRecord rec;
+    rec.iteration = nr_iterations_;
+    rec.correspondences = correspondences_->size();
+    if (transformation_estimation_ == estimator_) {
+      const EstimateDiagnostics& d = estimator_->getLastDiagnostics();
+      rec.cost = d.cost;
+      rec.point_cost = d.point_cost;
+      rec.penalty_cost = d.penalty_cost;
+      rec.rank = d.rank;
+      final_hessian_ = d.hessian;
+      final_hessian_centre_ = d.centre;
+    }
+    const Eigen::Matrix4d inc = transformation_.template cast<double>();
+    rec.step_translation = inc.topRightCorner<3, 1>().norm();
+    rec.step_rotation =
+        Eigen::AngleAxisd(Eigen::Matrix3d(inc.topLeftCorner<3, 3>())).angle();
+    trace_.push_back(rec);
+
+    // 5. compose
+    this->transformCloud(*input_transformed, *input_transformed, transformation_);
+    final_transformation_ = transformation_ * final_transformation_;
+    ++nr_iterations_;
+
+    if (this->update_visualizer_ != nullptr) {
+      pcl::Indices src_good, tgt_good;
+      for (const auto& c : *correspondences_) {
+        src_good.push_back(c.index_query);
+        tgt_good.push_back(c.index_match);
+      }
+      this->update_visualizer_(*input_transformed, src_good, *target_, tgt_good);
+    }
+
+    // 6. convergence
+    converged_ = static_cast<bool>(*convergence_criteria_);
+  } while (convergence_criteria_->getConvergenceState() ==
+           CC::CONVERGENCE_CRITERIA_NOT_CONVERGED);
+
+  if (!final_transformation_.allFinite()) {
+    PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] Diverged to a non-finite "
+              "transform; returning the guess.\n",
+              getClassName().c_str());
+    converged_ = false;
+    final_transformation_ = guess;
+  }
+  output = *input_;
+  this->transformCloud(*input_, output, final_transformation_);
+}
+
+} // namespace pcl_penalty_icp

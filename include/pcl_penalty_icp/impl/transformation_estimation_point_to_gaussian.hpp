@@ -1,0 +1,292 @@
+#pragma once
+
+#include <pcl/console/print.h>
+#include <pcl/type_traits.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace pcl_penalty_icp {
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+bool
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
+    targetGaussian(const PointCloudTarget& tgt, int i, PointGaussian& g) const
+{
+  if (i < 0 || static_cast<std::size_t>(i) >= tgt.size())
+    return false;
+  if (target_gaussians_) {
+    if (static_cast<std::size_t>(i) >= target_gaussians_->size())
+      return false;
+    g = (*target_gaussians_)[i];
+    return g.valid;
+  }
+  if constexpr (pcl::traits::has_normal_v<PointTarget>) {
+    // Plane-like Gaussian around the point's normal: l1 = 1/s, l2 = l3 = 1 m^2.
+    const auto& pt = tgt[i];
+    g = gaussianFromNormal(Eigen::Vector3f(pt.normal_x, pt.normal_y, pt.normal_z),
+                           1.0 / scale_,
+                           std::max(1.0, 1.0 / scale_));
+    return g.valid;
+  }
+  return false;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+NormalEquations
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accumulate(
+    const PointCloudSource& src,
+    const PointCloudTarget& tgt,
+    const std::vector<Pair>& pairs,
+    const Eigen::Matrix4d& T_increment,
+    EstimateDiagnostics& diag) const
+{
+  const Eigen::Matrix3d Ri = T_increment.topLeftCorner<3, 3>();
+  const Eigen::Vector3d ti = T_increment.topRightCorner<3, 1>();
+  const Eigen::Matrix4d T_abs = T_increment * T_map_scan_;
+  const Eigen::Matrix3d R_abs = T_abs.topLeftCorner<3, 3>();
+  const auto srcPoint = [&](int i) -> Eigen::Vector3d {
+    const auto& p = src[i];
+    return Ri * Eigen::Vector3d(p.x, p.y, p.z) + ti;
+  };
+
+  // Linearisation centre: the mean of the matched (transformed) source points, else
+  // of the penalties' scan points (METHOD.md: never the map origin).
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::size_t nc = 0;
+  for (const Pair& pr : pairs) {
+    if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size())
+      continue;
+    const Eigen::Vector3d p = srcPoint(pr.src);
+    if (p.allFinite()) {
+      centre += p;
+      ++nc;
+    }
+  }
+  if (nc > 0)
+    centre /= static_cast<double>(nc);
+  else if (penalties_ && !penalties_->empty()) {
+    for (const Penalty& pen : *penalties_)
+      centre += (T_abs * pen.pointScan().homogeneous()).head<3>();
+    centre /= static_cast<double>(penalties_->size());
+  }
+
+  // Fixed blocks merged in order: the sum does not depend on thread scheduling.
+  const double sqrt_s = std::sqrt(scale_);
+  const auto n_pairs = static_cast<std::ptrdiff_t>(pairs.size());
+  const std::ptrdiff_t block = 4096;
+  const std::ptrdiff_t n_blocks = (n_pairs + block - 1) / block;
+  std::vector<NormalEquations> partial(n_blocks, NormalEquations(centre));
+  std::vector<std::size_t> partial_used(n_blocks, 0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
+    NormalEquations& local = partial[b];
+    std::size_t& local_used = partial_used[b];
+    PointGaussian g;
+    const std::ptrdiff_t end = std::min(n_pairs, (b + 1) * block);
+    for (std::ptrdiff_t k = b * block; k < end; ++k) {
+      const Pair& pr = pairs[k];
+      if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size() ||
+          !targetGaussian(tgt, pr.tgt, g))
+        continue;
+      const Eigen::Vector3d p = srcPoint(pr.src);
+      const auto& qt = tgt[pr.tgt];
+      const Eigen::Vector3d q(qt.x, qt.y, qt.z);
+      if (!p.allFinite() || !q.allFinite())
+        continue;
+      double uw = 1.0;
+      if (weights_ && static_cast<std::size_t>(pr.src) < weights_->size())
+        uw = (*weights_)[pr.src];
+      if (!(uw > 0.0))
+        continue;
+      const Eigen::Vector3d e = q - p;
+      const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
+      if (mode_ == CostMode::PointToPlane) {
+        // eq. 7: s w (e^T n1)^2
+        const Eigen::Vector3d n1 = N.col(0);
+        const double w = uw * kernel_.weight(sqrt_s * std::abs(n1.dot(e)));
+        local.addTerm(p, q, n1, w * scale_);
+      }
+      else {
+        Eigen::Matrix3d V = N;
+        Eigen::Vector3d l = g.eigenvalues.cast<double>();
+        if (mode_ == CostMode::GaussianToGaussian) {
+          // W = Sigma_q + R Sigma_p R^T, decomposed again (eq. 3).
+          Eigen::Matrix3d Sp =
+              source_point_variance_ * Eigen::Matrix3d::Identity();
+          if (source_gaussians_ &&
+              static_cast<std::size_t>(pr.src) < source_gaussians_->size() &&
+              (*source_gaussians_)[pr.src].valid)
+            Sp = (*source_gaussians_)[pr.src].covariance();
+          const Eigen::Matrix3d W = g.covariance() + R_abs * Sp * R_abs.transpose();
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(W);
+          V = es.eigenvectors();
+          l = es.eigenvalues().cwiseMax(1e-12);
+        }
+        // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i
+        const Eigen::Vector3d proj = V.transpose() * e;
+        const double m2 = (proj.array().square() / l.array()).sum();
+        const double w = uw * kernel_.weight(std::sqrt(m2));
+        for (int i = 0; i < 3; ++i)
+          local.addTerm(p, q, V.col(i), w / l(i));
+      }
+      ++local_used;
+    }
+  }
+  NormalEquations points(centre);
+  std::size_t used = 0;
+  for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
+    points.merge(partial[b]);
+    used += partial_used[b];
+  }
+
+  // eq. 4: (1/M) sum over points + (1/K) sum over penalties.
+  if (used > 0)
+    points.scale(1.0 / static_cast<double>(used));
+  diag.point_cost = points.cost();
+  diag.correspondences = used;
+
+  NormalEquations pens(centre);
+  std::size_t K = 0;
+  if (penalties_) {
+    for (const Penalty& pen : *penalties_) {
+      const Eigen::Vector3d p = (T_abs * pen.pointScan().homogeneous()).head<3>();
+      const Eigen::Vector3d& q = pen.pointMap();
+      for (int i = 0; i < 3; ++i)
+        pens.addTerm(p, q, pen.eigenvectors().col(i), 1.0 / pen.eigenvalues()(i));
+      ++K;
+    }
+  }
+  if (K > 0)
+    pens.scale(1.0 / static_cast<double>(K));
+  diag.penalty_cost = pens.cost();
+  diag.penalties = K;
+
+  points.merge(pens);
+  diag.cost = points.cost();
+  diag.centre = centre;
+  diag.hessian = points.hessian();
+  return points;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::estimate(
+    const PointCloudSource& src,
+    const PointCloudTarget& tgt,
+    const std::vector<Pair>& pairs,
+    Matrix4& transformation_matrix) const
+{
+  EstimateDiagnostics diag;
+  const NormalEquations ne =
+      accumulate(src, tgt, pairs, Eigen::Matrix4d::Identity(), diag);
+  const Vector6d x = ne.solve(degeneracy_threshold_, &diag.rank);
+  last_ = diag;
+  transformation_matrix =
+      NormalEquations::incrementToTransform(x, ne.centre()).template cast<Scalar>();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
+    estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                const PointCloudTarget& cloud_tgt,
+                                Matrix4& transformation_matrix) const
+{
+  if (cloud_src.size() != cloud_tgt.size()) {
+    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
+              "estimateRigidTransformation] Number of points in source (%zu) differs "
+              "from target (%zu)!\n",
+              cloud_src.size(),
+              cloud_tgt.size());
+    transformation_matrix.setIdentity();
+    return;
+  }
+  std::vector<Pair> pairs(cloud_src.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    pairs[i] = {static_cast<int>(i), static_cast<int>(i)};
+  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
+    estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                const pcl::Indices& indices_src,
+                                const PointCloudTarget& cloud_tgt,
+                                Matrix4& transformation_matrix) const
+{
+  if (indices_src.size() != cloud_tgt.size()) {
+    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
+              "estimateRigidTransformation] Number of source indices (%zu) differs "
+              "from target points (%zu)!\n",
+              indices_src.size(),
+              cloud_tgt.size());
+    transformation_matrix.setIdentity();
+    return;
+  }
+  std::vector<Pair> pairs(indices_src.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    pairs[i] = {static_cast<int>(indices_src[i]), static_cast<int>(i)};
+  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
+    estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                const pcl::Indices& indices_src,
+                                const PointCloudTarget& cloud_tgt,
+                                const pcl::Indices& indices_tgt,
+                                Matrix4& transformation_matrix) const
+{
+  if (indices_src.size() != indices_tgt.size()) {
+    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
+              "estimateRigidTransformation] Number of source indices (%zu) differs "
+              "from target indices (%zu)!\n",
+              indices_src.size(),
+              indices_tgt.size());
+    transformation_matrix.setIdentity();
+    return;
+  }
+  std::vector<Pair> pairs(indices_src.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    pairs[i] = {static_cast<int>(indices_src[i]), static_cast<int>(indices_tgt[i])};
+  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
+    estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                const PointCloudTarget& cloud_tgt,
+                                const pcl::Correspondences& correspondences,
+                                Matrix4& transformation_matrix) const
+{
+  std::vector<Pair> pairs;
+  pairs.reserve(correspondences.size());
+  for (const auto& c : correspondences)
+    if (c.index_query >= 0 && c.index_match >= 0)
+      pairs.push_back({static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
+  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+double
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::computeCost(
+    const PointCloudSource& cloud_src,
+    const PointCloudTarget& cloud_tgt,
+    const pcl::Correspondences& correspondences,
+    const Eigen::Matrix4d& T_increment) const
+{
+  std::vector<Pair> pairs;
+  pairs.reserve(correspondences.size());
+  for (const auto& c : correspondences)
+    if (c.index_query >= 0 && c.index_match >= 0)
+      pairs.push_back({static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
+  EstimateDiagnostics diag;
+  return accumulate(cloud_src, cloud_tgt, pairs, T_increment, diag).cost();
+}
+
+} // namespace pcl_penalty_icp

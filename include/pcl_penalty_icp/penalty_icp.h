@@ -1,0 +1,254 @@
+/**
+ * \file penalty_icp.h
+ * \brief PenaltyIterativeClosestPoint: pcl::IterativeClosestPoint with the
+ *        point-to-Gaussian cost and penalty correspondences of Babin et al.,
+ *        "Large-scale 3D Mapping of Subarctic Forests" (FSR 2019).
+ */
+#pragma once
+
+#include <pcl_penalty_icp/correspondence_estimation_omp.h>
+#include <pcl_penalty_icp/penalty.h>
+#include <pcl_penalty_icp/robust_kernel.h>
+#include <pcl_penalty_icp/target_gaussians.h>
+#include <pcl_penalty_icp/transformation_estimation_point_to_gaussian.h>
+
+#include <pcl/registration/icp.h>
+
+#include <vector>
+
+namespace pcl_penalty_icp {
+
+/** \brief One ICP iteration, as recorded in the trace. */
+struct IterationRecord
+{
+  int iteration = 0;
+  std::size_t correspondences = 0; ///< after rejectors
+  double cost = 0.0;               ///< J (eq. 4 / 7) before the step
+  double point_cost = 0.0;
+  double penalty_cost = 0.0;
+  double step_translation = 0.0;   ///< m, of the increment
+  double step_rotation = 0.0;      ///< rad, of the increment
+  int rank = 0;                    ///< constrained directions of the step
+};
+
+/** \brief Drop-in replacement for pcl::IterativeClosestPoint with point-to-Gaussian
+ * cost and penalties.
+ *
+ * The loop is pcl::IterativeClosestPoint's (correspondences -> rejectors -> minimum
+ * count -> estimate on the transformed source -> compose -> convergence criteria), so
+ * every PCL setter, correspondence rejector and convergence criterion keeps its
+ * meaning. The default estimator is TransformationEstimationPointToGaussian; target
+ * Gaussians are computed once per setInputTarget (k nearest neighbours in the target's
+ * KdTreeFLANN, optionally within a radius) or supplied with setTargetGaussians().
+ *
+ * \code
+ * // pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;   // before
+ * pcl_penalty_icp::PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+ * icp.setInputSource(scan);
+ * icp.setInputTarget(map);
+ * icp.setMaxCorrespondenceDistance(1.0);
+ * icp.setMaximumIterations(30);
+ * icp.setPenalties({pcl_penalty_icp::makeGnssPenalty(gnss_enu, gnss_cov, lever_arm)});
+ * pcl::PointCloud<pcl::PointXYZ> aligned;
+ * icp.align(aligned, T_map_scan_prior);
+ * Eigen::Matrix4f T_map_scan = icp.getFinalTransformation();
+ * \endcode
+ */
+template <typename PointSource, typename PointTarget, typename Scalar = float>
+class PenaltyIterativeClosestPoint
+: public pcl::IterativeClosestPoint<PointSource, PointTarget, Scalar>
+{
+public:
+  using Base = pcl::IterativeClosestPoint<PointSource, PointTarget, Scalar>;
+  using Ptr =
+      pcl::shared_ptr<PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>>;
+  using ConstPtr = pcl::shared_ptr<
+      const PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>>;
+  using Estimator =
+      TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>;
+  using PointCloudSource = typename Base::PointCloudSource;
+  using PointCloudSourcePtr = typename Base::PointCloudSourcePtr;
+  using PointCloudSourceConstPtr = typename Base::PointCloudSourceConstPtr;
+  using PointCloudTarget = typename Base::PointCloudTarget;
+  using PointCloudTargetConstPtr = typename Base::PointCloudTargetConstPtr;
+  using Matrix4 = typename Base::Matrix4;
+
+  PenaltyIterativeClosestPoint();
+  ~PenaltyIterativeClosestPoint() override = default;
+
+  using Base::getClassName;
+
+  void
+  setInputSource(const PointCloudSourceConstPtr& cloud) override;
+  /** \brief Sets the target; its Gaussians are recomputed at the next align() (and
+   * caller-supplied Gaussians are dropped). */
+  void
+  setInputTarget(const PointCloudTargetConstPtr& cloud) override;
+
+  /** \brief Caller-supplied target Gaussians, one per target point (call after
+   * setInputTarget). A size mismatch is reported at align() and fails it. */
+  void
+  setTargetGaussians(const PointGaussiansConstPtr& gaussians);
+  /** \brief The target Gaussians in use (computed or supplied); may be null before
+   * the first align(). */
+  PointGaussiansConstPtr
+  getTargetGaussians() const
+  {
+    return target_gaussians_;
+  }
+  void
+  setGaussianEstimationParams(const GaussianEstimationParams& params);
+  const GaussianEstimationParams&
+  getGaussianEstimationParams() const
+  {
+    return gaussian_params_;
+  }
+
+  /** \brief Penalties for the next align() (eq. 4): point_map in the target frame,
+   * point_scan in the source frame. */
+  void
+  setPenalties(const Penalties& penalties);
+  void
+  clearPenalties()
+  {
+    setPenalties({});
+  }
+  const Penalties&
+  getPenalties() const
+  {
+    return *penalties_;
+  }
+
+  void
+  setCostMode(CostMode mode)
+  {
+    mode_ = mode;
+  }
+  CostMode
+  getCostMode() const
+  {
+    return mode_;
+  }
+  /** \brief s of eq. 7 (m^-2); 0 (the default) picks 1 / (median l1 of the target
+   * Gaussians), the inverse squared plane thickness of the map. */
+  void
+  setScale(double s)
+  {
+    scale_ = s;
+  }
+  /** \brief The scale used by the last align(). */
+  double
+  getScale() const
+  {
+    return effective_scale_;
+  }
+  void
+  setRobustKernel(const RobustKernel& kernel)
+  {
+    kernel_ = kernel;
+  }
+  const RobustKernel&
+  getRobustKernel() const
+  {
+    return kernel_;
+  }
+  /** \brief Targets with fewer points fail align() (hasConverged() == false). */
+  void
+  setMinTargetPoints(std::size_t n)
+  {
+    min_target_points_ = n;
+  }
+
+  /** \brief The normalised 6x6 Hessian of the last iteration, parametrised as
+   * [rotation (rad) about getFinalHessianCentre(); translation (m)]. */
+  const Matrix6d&
+  getFinalHessian() const
+  {
+    return final_hessian_;
+  }
+  const Eigen::Vector3d&
+  getFinalHessianCentre() const
+  {
+    return final_hessian_centre_;
+  }
+  /** \brief One record per iteration of the last align(). */
+  const std::vector<IterationRecord>&
+  getTrace() const
+  {
+    return trace_;
+  }
+  /** \brief The built-in estimator (still used unless setTransformationEstimation()
+   * replaced it). */
+  typename Estimator::Ptr
+  getEstimator() const
+  {
+    return estimator_;
+  }
+
+protected:
+  using Base::converged_;
+  using Base::convergence_criteria_;
+  using Base::correspondence_estimation_;
+  using Base::correspondence_rejectors_;
+  using Base::correspondences_;
+  using Base::corr_dist_threshold_;
+  using Base::euclidean_fitness_epsilon_;
+  using Base::final_transformation_;
+  using Base::input_;
+  using Base::max_iterations_;
+  using Base::min_number_correspondences_;
+  using Base::need_source_blob_;
+  using Base::need_target_blob_;
+  using Base::nr_iterations_;
+  using Base::previous_transformation_;
+  using Base::reg_name_;
+  using Base::source_has_normals_;
+  using Base::target_;
+  using Base::target_has_normals_;
+  using Base::transformation_;
+  using Base::transformation_epsilon_;
+  using Base::transformation_estimation_;
+  using Base::transformation_rotation_epsilon_;
+  using Base::use_reciprocal_correspondence_;
+  using pcl::Registration<PointSource, PointTarget, Scalar>::tree_;
+
+  void
+  computeTransformation(PointCloudSource& output, const Matrix4& guess) override;
+
+  /** \brief Computes the target Gaussians if the target changed; false on failure. */
+  bool
+  prepareTargetGaussians();
+  /** \brief Hands Gaussians, penalties and parameters to the built-in estimator. */
+  void
+  configureEstimator();
+  /** \brief Fails align(): PCL_ERROR, converged_ = false, output = guess applied. */
+  void
+  fail(PointCloudSource& output, const Matrix4& guess, const char* why);
+
+  typename Estimator::Ptr estimator_;
+  PointGaussiansConstPtr target_gaussians_;
+  PointGaussiansConstPtr source_gaussians_;
+  bool target_gaussians_dirty_ = true;
+  bool target_gaussians_supplied_ = false;
+  bool source_gaussians_dirty_ = true;
+  GaussianEstimationParams gaussian_params_;
+  pcl::shared_ptr<Penalties> penalties_;
+  CostMode mode_ = CostMode::PointToPlane;
+  double scale_ = 0.0;
+  double effective_scale_ = 0.0;
+  RobustKernel kernel_;
+  std::size_t min_target_points_ = 10;
+  Matrix6d final_hessian_ = Matrix6d::Zero();
+  Eigen::Vector3d final_hessian_centre_ = Eigen::Vector3d::Zero();
+  std::vector<IterationRecord> trace_;
+};
+
+#ifndef PCL_PENALTY_ICP_NO_EXTERN_TEMPLATES
+extern template class PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
+extern template class PenaltyIterativeClosestPoint<pcl::PointXYZI, pcl::PointXYZI>;
+extern template class PenaltyIterativeClosestPoint<pcl::PointNormal, pcl::PointNormal>;
+#endif
+
+} // namespace pcl_penalty_icp
+
+#include <pcl_penalty_icp/impl/penalty_icp.hpp>

@@ -1,0 +1,47 @@
+/**
+ * \file robust_kernel.h
+ * \brief M-estimator weights w for the point term of eq. 7 (iteratively reweighted
+ *        least squares). Babin, Giguère, Pomerleau (ICRA 2019) compare these kernels.
+ */
+#pragma once
+
+#include <string>
+
+namespace pcl_penalty_icp {
+
+enum class RobustKernelType
+{
+  None,         ///< w = 1 (plain least squares; the PCL default)
+  Huber,        ///< w = 1 if r <= k, else k / r
+  Cauchy,       ///< w = 1 / (1 + (r/k)^2)
+  GemanMcClure, ///< w = 1 / (1 + (r/k)^2)^2
+  Welsch        ///< w = exp(-(r/k)^2)
+};
+
+/** \brief A kernel type and its scale k.
+ *
+ * The residual r the kernel sees is dimensionless: the correspondence's residual in
+ * units of its own standard deviation (sqrt(s) |e^T n_1| in point-to-plane mode,
+ * sqrt(e^T W^-1 e) in the Gaussian modes). */
+struct RobustKernel
+{
+  RobustKernelType type = RobustKernelType::None;
+  double scale = 3.0;
+
+  /** \brief IRLS weight w(r) = rho'(r) / r, in [0, 1]. */
+  double
+  weight(double r) const;
+  /** \brief The kernel's cost rho(r) (rho(r) ~ r^2 / 2 for small r). */
+  double
+  rho(double r) const;
+};
+
+/** \brief "none", "huber", "cauchy", "geman-mcclure" (or "gm"), "welsch"
+ * (case-insensitive); throws std::invalid_argument otherwise. */
+RobustKernelType
+parseRobustKernelType(const std::string& name);
+
+std::string
+toString(RobustKernelType type);
+
+} // namespace pcl_penalty_icp

@@ -1,0 +1,88 @@
+/**
+ * \file target_gaussians.h
+ * \brief Per-point Gaussians (mean = the point, covariance from its neighbourhood),
+ *        kept eigen-decomposed for the point-to-Gaussian cost (eq. 3).
+ */
+#pragma once
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/memory.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace pcl_penalty_icp {
+
+/** \brief A point's Gaussian: unit eigenvectors n1, n2, n3 (columns) with clamped
+ * eigenvalues l1 <= l2 <= l3 of its covariance. n1 is the surface normal. */
+struct PointGaussian
+{
+  Eigen::Matrix3f eigenvectors = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f eigenvalues = Eigen::Vector3f::Ones();
+  bool valid = false; ///< false: too few neighbours or degenerate; never used
+
+  /** \brief The (clamped) covariance N diag(l) N^T. */
+  Eigen::Matrix3d
+  covariance() const;
+};
+
+using PointGaussians = std::vector<PointGaussian>;
+using PointGaussiansPtr = pcl::shared_ptr<PointGaussians>;
+using PointGaussiansConstPtr = pcl::shared_ptr<const PointGaussians>;
+
+/** \brief How neighbourhoods are chosen and eigenvalues clamped.
+ *
+ * Clamp (METHOD.md section 1): a perfectly flat neighbourhood has l1 = 0, which would
+ * give an infinite weight 1/l1. Every eigenvalue is raised to
+ * max(min_eigenvalue, min_eigenvalue_ratio * l3): the first bounds the weight of a
+ * perfect plane (default (1 cm)^2, i.e. at most 1e4 m^-2), the second keeps the
+ * decomposition well conditioned for large neighbourhoods. */
+struct GaussianEstimationParams
+{
+  int k_neighbours = 20;            ///< k nearest neighbours (k > 0)
+  double radius = 0.0;              ///< m; > 0: only neighbours within it are used
+  int min_neighbours = 6;           ///< fewer valid neighbours: Gaussian invalid
+  double min_eigenvalue = 1e-4;     ///< m^2
+  double min_eigenvalue_ratio = 1e-3;
+};
+
+/** \brief Gaussian from a covariance: symmetric eigen solver, then the clamp.
+ * Invalid when the covariance is not finite. */
+PointGaussian
+gaussianFromCovariance(const Eigen::Matrix3d& covariance,
+                       const GaussianEstimationParams& params = {});
+
+/** \brief A plane-like Gaussian around a known normal (e.g. from the point's
+ * normal_x/y/z): variance `normal_variance` along n, `tangent_variance` across it. */
+PointGaussian
+gaussianFromNormal(const Eigen::Vector3f& normal,
+                   double normal_variance,
+                   double tangent_variance);
+
+/** \brief Computes one Gaussian per point of `cloud` from its neighbourhood in `tree`
+ * (a pcl::KdTreeFLANN or pcl::search::Search built on `cloud`), in parallel with OpenMP. Non-finite points get invalid ones. */
+template <typename PointT, typename SearchT>
+void
+computePointGaussians(const pcl::PointCloud<PointT>& cloud,
+                      const SearchT& tree,
+                      const GaussianEstimationParams& params,
+                      PointGaussians& out);
+
+/** \brief Same, building its own KdTreeFLANN. */
+template <typename PointT>
+void
+computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                      const GaussianEstimationParams& params,
+                      PointGaussians& out);
+
+/** \brief The median l1 of the valid Gaussians (0 when none): the map's squared plane
+ * thickness, whose inverse is the default scale s of eq. 7. */
+double
+medianSmallestEigenvalue(const PointGaussians& gaussians);
+
+} // namespace pcl_penalty_icp
+
+#include <pcl_penalty_icp/impl/target_gaussians.hpp>

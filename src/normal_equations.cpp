@@ -1,0 +1,101 @@
+#include <pcl_penalty_icp/normal_equations.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace pcl_penalty_icp {
+
+Vector6d
+NormalEquations::jacobian(const Eigen::Vector3d& p,
+                          const Eigen::Vector3d& n,
+                          const Eigen::Vector3d& c)
+{
+  Vector6d J;
+  J.head<3>() = (p - c).cross(n);
+  J.tail<3>() = n;
+  return J;
+}
+
+bool
+NormalEquations::addTerm(const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& q,
+                         const Eigen::Vector3d& n,
+                         double w)
+{
+  if (!(w > 0.0) || !std::isfinite(w) || !p.allFinite() || !q.allFinite() ||
+      !n.allFinite())
+    return false;
+  const double r = n.dot(q - p);
+  const Vector6d J = jacobian(p, n, centre_);
+  H_.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+  g_ += (w * r) * J;
+  cost_ += w * r * r;
+  ++terms_;
+  return true;
+}
+
+void
+NormalEquations::merge(const NormalEquations& other)
+{
+  H_ += other.H_;
+  g_ += other.g_;
+  cost_ += other.cost_;
+  terms_ += other.terms_;
+}
+
+Vector6d
+NormalEquations::solve(double relative_threshold, int* rank) const
+{
+  const Matrix6d H = H_.selfadjointView<Eigen::Lower>();
+  Vector6d x = Vector6d::Zero();
+  if (rank)
+    *rank = 0;
+  if (!(H.diagonal().maxCoeff() > 0.0) || !H.allFinite() || !g_.allFinite())
+    return x;
+  // Put rotation in metres: omega' = L omega with L^2 = tr(H_rot) / tr(H_trans), the
+  // characteristic lever arm of the terms. Unlike a per-variable (Jacobi) scaling this
+  // keeps a direction with no information small, so the threshold can see it.
+  const double tr_rot = H.topLeftCorner<3, 3>().trace();
+  const double tr_trans = H.bottomRightCorner<3, 3>().trace();
+  double L = 1.0;
+  if (tr_rot > 0.0 && tr_trans > 0.0)
+    L = std::sqrt(tr_rot / tr_trans);
+  Vector6d s;
+  s << Eigen::Vector3d::Constant(1.0 / L), Eigen::Vector3d::Ones();
+  const Matrix6d Hs = s.asDiagonal() * H * s.asDiagonal();
+  const Vector6d gs = s.asDiagonal() * g_;
+  Eigen::SelfAdjointEigenSolver<Matrix6d> es(Hs);
+  const double lmax = es.eigenvalues().maxCoeff();
+  Vector6d y = Vector6d::Zero();
+  int r = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double l = es.eigenvalues()(i);
+    if (l > relative_threshold * lmax) {
+      const Vector6d v = es.eigenvectors().col(i);
+      y += v * (v.dot(gs) / l);
+      ++r;
+    }
+  }
+  if (rank)
+    *rank = r;
+  x = s.asDiagonal() * y;
+  return x;
+}
+
+Eigen::Matrix4d
+NormalEquations::incrementToTransform(const Vector6d& x, const Eigen::Vector3d& centre)
+{
+  const Eigen::Vector3d w = x.head<3>();
+  const double angle = w.norm();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  if (angle > 0.0)
+    R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R;
+  T.topRightCorner<3, 1>() = centre + x.tail<3>() - R * centre;
+  return T;
+}
+
+} // namespace pcl_penalty_icp

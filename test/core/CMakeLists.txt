@@ -1,0 +1,7 @@
+set(CORE pcl_penalty_icp::pcl_penalty_icp pcl_io pcl_filters)
+ppi_add_test(test_penalty test_penalty.cpp LIBS ${CORE})
+ppi_add_test(test_robust_kernel test_robust_kernel.cpp LIBS ${CORE})
+ppi_add_test(test_target_gaussians test_target_gaussians.cpp LIBS ${CORE})
+ppi_add_test(test_transformation_estimation test_transformation_estimation.cpp LIBS ${CORE})
+ppi_add_test(test_penalty_icp test_penalty_icp.cpp LIBS ${CORE})
+ppi_add_test(test_real_pairs test_real_pairs.cpp LIBS ${CORE})

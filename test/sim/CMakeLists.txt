@@ -1,0 +1,5 @@
+ppi_add_test(test_sim_geometry test_sim_geometry.cpp LIBS pcl_penalty_icp::sim)
+ppi_add_test(test_sim_world test_sim_world.cpp LIBS pcl_penalty_icp::sim)
+ppi_add_test(test_sim_sensors test_sim_sensors.cpp LIBS pcl_penalty_icp::sim)
+ppi_add_test(test_sim_config test_sim_config.cpp LIBS pcl_penalty_icp::sim)
+ppi_add_test(test_sim_dataset test_sim_dataset.cpp LIBS pcl_penalty_icp::sim)
