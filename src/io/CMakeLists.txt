@@ -21,6 +21,7 @@ add_library(pcl_penalty_icp_io
   open_dataset.cpp
   native_dataset_writer.cpp
   native_dataset_reader.cpp
+  native_csv.cpp
 )
 add_library(pcl_penalty_icp::io ALIAS pcl_penalty_icp_io)
 

@@ -1,7 +1,9 @@
 #include <pcl_penalty_icp/io/cloud_io.h>
+#include <pcl_penalty_icp/io/enu.h>
 #include <pcl_penalty_icp/io/frame_sync.h>
 #include <pcl_penalty_icp/io/native_dataset.h>
 
+#include "native_csv.h"
 #include "native_format.h"
 #include "text_table.h"
 
@@ -37,74 +39,6 @@ readVector(const YAML::Node& node, std::size_t n, const std::string& where)
     v.push_back(x);
   }
   return v;
-}
-
-/// True for an uncommented header row (accepted as the first row of a CSV).
-bool
-isHeaderRow(const detail::TextLine& line, const char* header, bool first)
-{
-  return first && line.text == header;
-}
-
-std::vector<GnssFix>
-readGnssCsv(const std::string& path)
-{
-  std::vector<GnssFix> fixes;
-  static const char* names[]
-      = {"stamp", "e", "n", "u", "c_ee", "c_en", "c_eu", "c_nn", "c_nu", "c_uu"};
-  const auto lines = detail::readTextLines(path);
-  for (std::size_t r = 0; r < lines.size(); ++r) {
-    if (isHeaderRow(lines[r], native::kGnssHeader, r == 0))
-      continue;
-    const std::string where = at(path, lines[r].number);
-    const auto f = detail::splitExactly(lines[r].text, ',', 11, where);
-    double v[10];
-    for (int k = 0; k < 10; ++k)
-      v[k] = parseDouble(f[k], where, names[k]);
-    GnssFix fix;
-    fix.stamp = v[0];
-    fix.position_enu << v[1], v[2], v[3];
-    fix.covariance << v[4], v[5], v[6], v[5], v[7], v[8], v[6], v[8], v[9];
-    if (v[4] < 0 || v[7] < 0 || v[9] < 0)
-      throw std::runtime_error(where + ": negative variance in the covariance");
-    const long long status = parseInt(f[10], where, "status");
-    if (status < -1 || status > 2)
-      throw std::runtime_error(where + ": status " + std::to_string(status)
-                               + " is not one of -1 (no fix), 0, 1, 2 (RTK fixed)");
-    fix.status = static_cast<GnssStatus>(status);
-    fixes.push_back(fix);
-  }
-  return fixes;
-}
-
-std::vector<ImuSample>
-readImuCsv(const std::string& path)
-{
-  std::vector<ImuSample> samples;
-  static const char* names[]
-      = {"stamp", "qw", "qx", "qy", "qz", "sd_roll", "sd_pitch", "sd_yaw"};
-  const auto lines = detail::readTextLines(path);
-  for (std::size_t r = 0; r < lines.size(); ++r) {
-    if (isHeaderRow(lines[r], native::kImuHeader, r == 0))
-      continue;
-    const std::string where = at(path, lines[r].number);
-    const auto f = detail::splitExactly(lines[r].text, ',', 8, where);
-    double v[8];
-    for (int k = 0; k < 8; ++k)
-      v[k] = parseDouble(f[k], where, names[k]);
-    ImuSample s;
-    s.stamp = v[0];
-    Eigen::Quaterniond q(v[1], v[2], v[3], v[4]);
-    if (std::abs(q.norm() - 1.0) > 1e-3)
-      throw std::runtime_error(where + ": quaternion is not unit (norm "
-                               + std::to_string(q.norm()) + ")");
-    s.orientation = std::abs(q.norm() - 1.0) < 1e-15 ? q : q.normalized();
-    s.rpy_stddev << v[5], v[6], v[7];
-    if ((s.rpy_stddev.array() < 0).any())
-      throw std::runtime_error(where + ": negative standard deviation");
-    samples.push_back(s);
-  }
-  return samples;
 }
 
 void
@@ -196,7 +130,7 @@ NativeDataset::open(const std::string& dir_str)
   const std::string scans_csv = (dir / native::kScans).string();
   const auto lines = detail::readTextLines(scans_csv);
   for (std::size_t r = 0; r < lines.size(); ++r) {
-    if (isHeaderRow(lines[r], native::kScansHeader, r == 0))
+    if (detail::isHeaderRow(lines[r], native::kScansHeader, r == 0))
       continue;
     const std::string where = at(scans_csv, lines[r].number);
     const auto f = detail::splitExactly(lines[r].text, ',', 3, where);
@@ -216,8 +150,8 @@ NativeDataset::open(const std::string& dir_str)
 
   const std::string gnss_csv = (dir / native::kGnss).string();
   const std::string imu_csv = (dir / native::kImu).string();
-  ds->gnss_ = readGnssCsv(gnss_csv);
-  ds->imu_ = readImuCsv(imu_csv);
+  ds->gnss_ = detail::readGnssCsv(gnss_csv);
+  ds->imu_ = detail::readImuCsv(imu_csv);
   std::vector<double> t;
   for (const auto& f : ds->gnss_)
     t.push_back(f.stamp);
@@ -226,6 +160,14 @@ NativeDataset::open(const std::string& dir_str)
   for (const auto& s : ds->imu_)
     t.push_back(s.stamp);
   checkMonotonic(t, imu_csv);
+
+  // The geodetic position is not stored: it follows from the ENU one and the origin.
+  if (ds->info_.enu_origin_lat_lon_alt) {
+    const EnuConverter enu(*ds->info_.enu_origin_lat_lon_alt);
+    for (auto& f : ds->gnss_)
+      if (f.status != GnssStatus::NoFix)
+        f.lat_lon_alt = enu.toGeodetic(f.position_enu);
+  }
 
   const fs::path gt = dir / native::kGroundTruth;
   if (fs::exists(gt))

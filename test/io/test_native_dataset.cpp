@@ -1,3 +1,4 @@
+#include <pcl_penalty_icp/io/enu.h>
 #include <pcl_penalty_icp/io/native_dataset.h>
 
 #include <gtest/gtest.h>
@@ -155,6 +156,13 @@ TEST(NativeDataset, RoundTripIsIdentical)
     EXPECT_EQ(ds->gnss()[i].position_enu, expected.gnss[i].position_enu);
     EXPECT_EQ(ds->gnss()[i].covariance, expected.gnss[i].covariance);
     EXPECT_EQ(ds->gnss()[i].status, expected.gnss[i].status);
+    if (expected.gnss[i].status != GnssStatus::NoFix) {
+      ASSERT_TRUE(ds->gnss()[i].lat_lon_alt);
+      EnuConverter enu(*expected.enu_origin_lat_lon_alt);
+      EXPECT_LT((enu.toEnu(*ds->gnss()[i].lat_lon_alt) - expected.gnss[i].position_enu)
+                    .norm(),
+                1e-6);
+    }
   }
   ASSERT_EQ(ds->imu().size(), expected.imu.size());
   for (std::size_t i = 0; i < expected.imu.size(); ++i) {

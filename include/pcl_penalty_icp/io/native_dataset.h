@@ -10,7 +10,8 @@
  *  - DIR/scans.csv       `index,stamp,file` one row per scan (file relative to DIR).
  *  - DIR/scans/NNNNNN.pcd binary PCD, fields x y z intensity [t] (t: s from stamp).
  *  - DIR/gnss.csv        `stamp,e,n,u,c_ee,c_en,c_eu,c_nn,c_nu,c_uu,status`
- *                        (ENU metres, covariance m^2, status as io::GnssStatus int).
+ *                        (ENU metres, covariance m^2, status as io::GnssStatus int;
+ *                        the reader derives GnssFix::lat_lon_alt from enu_origin).
  *  - DIR/imu.csv         `stamp,qw,qx,qy,qz,sd_roll,sd_pitch,sd_yaw`
  *                        (R_world_imu, standard deviations in rad).
  *  - DIR/groundtruth.tum optional, T_map_scan per scan in TUM format
