@@ -61,11 +61,11 @@ presetConfig(const std::string& name)
     c.world.margin_m = 15.0;
   } else if (name == "lake") {
     // 0.8 km: open ski trail by snowmobile, then a dense trail by hand.
-    c.route = {leg("lake shore (open straight)", 150, 0, 5.5, true, 30, 5.0, 80),
-               leg("open ski trail", 250, 180, 5.0, true, 300, 3.0, 60),
-               leg("dense pedestrian trail", 300, 150, 1.0, false, 2500, 1.2, 35, 0.2),
-               leg("back to the buildings", 100, 30, 1.0, false, 900, 2.0, 50)};
-    c.stops = {{400.0, 25.0}, {780.0, 15.0}};
+    c.route = {leg("lake shore (open straight)", 160, 0, 5.5, true, 30, 5.0, 80),
+               leg("open ski trail", 265, 180, 5.0, true, 300, 3.0, 60),
+               leg("dense pedestrian trail", 315, 150, 1.0, false, 2500, 1.2, 35, 0.2),
+               leg("back to the buildings", 105, 30, 1.0, false, 900, 2.0, 50)};
+    c.stops = {{425.0, 25.0}, {780.0, 15.0}};
     c.open_straight_leg = 0;
     c.world.terrain.max_slope_deg = 12.0;
   } else if (name == "forest") {
@@ -88,10 +88,10 @@ presetConfig(const std::string& name)
     c.world.terrain.max_slope_deg = 20.0;
   } else if (name == "skidoo") {
     // 2 km wide snowmobile trail, clear GNSS, fairly flat, light snowfall.
-    c.route = {leg("wide trail (straight)", 300, 0, 6.5, true, 900, 6.0, 45),
-               leg("wide trail, long bend", 700, 170, 6.5, true, 900, 6.0, 45),
-               leg("wide trail (straight back)", 300, 20, 6.5, true, 900, 6.0, 45),
-               leg("wide trail, bend home", 700, 170, 6.5, true, 900, 6.0, 45)};
+    c.route = {leg("wide trail (straight)", 300, 0, 6.5, true, 700, 9.0, 45),
+               leg("wide trail, long bend", 700, 170, 6.5, true, 700, 9.0, 45),
+               leg("wide trail (straight back)", 300, 20, 6.5, true, 700, 9.0, 45),
+               leg("wide trail, bend home", 700, 170, 6.5, true, 700, 9.0, 45)};
     c.stops = {{1000.0, 20.0}};
     c.open_straight_leg = 0;
     c.snow_rate = 0.002;

@@ -42,11 +42,12 @@ Trajectory::Trajectory(const Route& route,
   config_.validate();
   const auto& samples = route.samples();
   const std::size_t n = samples.size();
+  // Stops are given on the nominal (sum of legs) length; closing the loop shortens
+  // the route a little, so they are clamped onto it.
   for (const RouteStop& st : stops)
-    if (!(st.at_m >= 0.0 && st.at_m <= route.length() && st.duration_s >= 0.0))
-      throw std::invalid_argument("sim::Trajectory: a stop must lie on the route (0.."
-                                  + std::to_string(route.length())
-                                  + " m) with a duration >= 0");
+    if (!(st.at_m >= 0.0 && st.duration_s >= 0.0))
+      throw std::invalid_argument(
+          "sim::Trajectory: a stop must lie at >= 0 m with a duration >= 0");
 
   // Speed caps: the leg's speed, zero at the ends and at the stops.
   std::vector<double> v(n);
@@ -56,8 +57,9 @@ Trajectory::Trajectory(const Route& route,
   v.front() = v.back() = 0.0;
   for (const RouteStop& st : stops) {
     std::size_t best = 0;
+    const double at = std::min(st.at_m, route.length());
     for (std::size_t k = 0; k < n; ++k)
-      if (std::abs(samples[k].s - st.at_m) < std::abs(samples[best].s - st.at_m))
+      if (std::abs(samples[k].s - at) < std::abs(samples[best].s - at))
         best = k;
     v[best] = 0.0;
     dwell[best] += st.duration_s;
