@@ -71,8 +71,11 @@ public:
   io::Extrinsics extrinsics() const;
   /** \brief Stamps of the start and end of the open straight leg (or -1, -1). */
   std::pair<double, double> openStraightStamps() const;
-  /** \brief Free-form notes for the manifest (true magnetometer offset, open straight
-   * stretch in written-scan indices, sensor parameters). */
+  /** \brief Free-form notes for the manifest: `imu_yaw_offset_deg` (the true
+   * magnetometer offset), `open_straight_first_scan` / `open_straight_last_scan`
+   * (indices among the written scans, -1 when none falls on the stretch) and
+   * `open_straight_start_stamp` / `_end_stamp`, `stops_stamps` ("t0..t1;..."),
+   * sensor parameters and frame conventions. */
   std::map<std::string, std::string>
   sensorNotes(const std::vector<std::size_t>& written) const;
 
