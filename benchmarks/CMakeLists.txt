@@ -13,3 +13,24 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(bench_simulator PRIVATE OpenMP::OpenMP_CXX)
 endif()
 target_compile_options(bench_simulator PRIVATE ${PPI_WARNINGS})
+
+# ---------------------------------------------------------------------------
+# Evaluation benchmarks (issue 6).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  # micro_benchmarks: Google Benchmark timings of the registration hot paths.
+  add_executable(micro_benchmarks micro_benchmarks.cpp)
+  target_link_libraries(micro_benchmarks PRIVATE pcl_penalty_icp::pcl_penalty_icp pcl_io
+    pcl_filters benchmark::benchmark)
+  target_compile_options(micro_benchmarks PRIVATE ${PPI_WARNINGS})
+  target_compile_definitions(micro_benchmarks PRIVATE PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}")
+  # micro_benchmarks_mapper: cut-map extraction and epsilon insertion of the mapper.
+  if(TARGET pcl_penalty_icp_mapper)
+    add_executable(micro_benchmarks_mapper micro_benchmarks_mapper.cpp)
+    target_link_libraries(micro_benchmarks_mapper PRIVATE pcl_penalty_icp::mapper
+      benchmark::benchmark)
+    target_compile_options(micro_benchmarks_mapper PRIVATE ${PPI_WARNINGS})
+  endif()
+else()
+  message(STATUS "pcl_penalty_icp: Google Benchmark not found, no micro_benchmarks")
+endif()
