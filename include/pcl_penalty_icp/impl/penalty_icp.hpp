@@ -198,6 +198,9 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     pcl::toPCLPointCloud2(*target_, *target_blob);
 
   correspondence_estimation_->setInputTarget(target_);
+  // Reuse the target tree Registration::initCompute built (one build per target).
+  if (tree_ && tree_->getInputCloud() == target_)
+    correspondence_estimation_->setSearchMethodTarget(tree_, true);
   if (correspondence_estimation_->requiresTargetNormals())
     correspondence_estimation_->setTargetNormals(target_blob);
   for (auto& rej : correspondence_rejectors_) {
