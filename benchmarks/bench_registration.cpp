@@ -1,6 +1,6 @@
-// bench_registration: median align time and error of PenaltyIterativeClosestPoint in each
-// cost mode next to PCL's ICP, ICP with normals and GICP on the same downsampled clouds,
-// in one run. Prints a table and writes CSV.
+// bench_registration: median align time and error of PenaltyIterativeClosestPoint in
+// each cost mode next to PCL's ICP, ICP with normals and GICP on the same downsampled
+// clouds, in one run. Prints a table and writes CSV.
 //
 //   bench_registration [--repeats 5] [--csv bench_registration.csv] [--data DIR]
 #include <pcl_penalty_icp/io/atomic_file.h>
@@ -67,11 +67,13 @@ poseError(const Eigen::Matrix4f& A, const Eigen::Matrix4f& B)
 {
   const Eigen::Matrix4d D = A.cast<double>().inverse() * B.cast<double>();
   return {D.topRightCorner<3, 1>().norm(),
-          Eigen::AngleAxisd(Eigen::Matrix3d(D.topLeftCorner<3, 3>())).angle() * 180 / M_PI};
+          Eigen::AngleAxisd(Eigen::Matrix3d(D.topLeftCorner<3, 3>())).angle() * 180
+              / M_PI};
 }
 
 // Runs `align` (which builds the method, sets the clouds — so per-target work such as
-// covariances or normals is timed — aligns and returns T and converged) `repeats` times.
+// covariances or normals is timed — aligns and returns T and converged) `repeats`
+// times.
 Result
 measure(const std::string& pair,
         const std::string& method,
@@ -100,8 +102,9 @@ measure(const std::string& pair,
 Eigen::Matrix4f
 perturb(const Eigen::Matrix4f& T, double yaw_deg, const Eigen::Vector3f& t)
 {
-  Eigen::Affine3f D = Eigen::Translation3f(t) *
-                      Eigen::AngleAxisf(yaw_deg * M_PI / 180, Eigen::Vector3f::UnitZ());
+  Eigen::Affine3f D
+      = Eigen::Translation3f(t)
+        * Eigen::AngleAxisf(yaw_deg * M_PI / 180, Eigen::Vector3f::UnitZ());
   return D.matrix() * T;
 }
 
@@ -117,9 +120,10 @@ runPair(const std::string& name,
 {
   const int iters = 50;
   using pcl_penalty_icp::CostMode;
-  for (auto [mode, label] : {std::pair{CostMode::PointToPlane, "penalty_icp plane"},
-                             std::pair{CostMode::PointToGaussian, "penalty_icp gaussian"},
-                             std::pair{CostMode::GaussianToGaussian, "penalty_icp g2g"}}) {
+  for (auto [mode, label] :
+       {std::pair{CostMode::PointToPlane, "penalty_icp plane"},
+        std::pair{CostMode::PointToGaussian, "penalty_icp gaussian"},
+        std::pair{CostMode::GaussianToGaussian, "penalty_icp g2g"}}) {
     out.push_back(measure(name, label, repeats, T_ref, [&, mode = mode] {
       pcl_penalty_icp::PenaltyIterativeClosestPoint<PXYZ, PXYZ> icp;
       icp.setCostMode(mode);
@@ -144,29 +148,31 @@ runPair(const std::string& name,
     icp.align(o, guess);
     return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
   }));
-  out.push_back(measure(name, "pcl::IterativeClosestPointWithNormals", repeats, T_ref, [&] {
-    auto s = withNormals(src), t = withNormals(tgt);
-    pcl::IterativeClosestPointWithNormals<PN, PN> icp;
-    icp.setMaxCorrespondenceDistance(max_dist);
-    icp.setMaximumIterations(iters);
-    icp.setTransformationEpsilon(1e-8);
-    icp.setInputSource(s);
-    icp.setInputTarget(t);
-    pcl::PointCloud<PN> o;
-    icp.align(o, guess);
-    return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
-  }));
-  out.push_back(measure(name, "pcl::GeneralizedIterativeClosestPoint", repeats, T_ref, [&] {
-    pcl::GeneralizedIterativeClosestPoint<PXYZ, PXYZ> icp;
-    icp.setMaxCorrespondenceDistance(max_dist);
-    icp.setMaximumIterations(iters);
-    icp.setTransformationEpsilon(1e-8);
-    icp.setInputSource(src);
-    icp.setInputTarget(tgt);
-    pcl::PointCloud<PXYZ> o;
-    icp.align(o, guess);
-    return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
-  }));
+  out.push_back(
+      measure(name, "pcl::IterativeClosestPointWithNormals", repeats, T_ref, [&] {
+        auto s = withNormals(src), t = withNormals(tgt);
+        pcl::IterativeClosestPointWithNormals<PN, PN> icp;
+        icp.setMaxCorrespondenceDistance(max_dist);
+        icp.setMaximumIterations(iters);
+        icp.setTransformationEpsilon(1e-8);
+        icp.setInputSource(s);
+        icp.setInputTarget(t);
+        pcl::PointCloud<PN> o;
+        icp.align(o, guess);
+        return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
+      }));
+  out.push_back(
+      measure(name, "pcl::GeneralizedIterativeClosestPoint", repeats, T_ref, [&] {
+        pcl::GeneralizedIterativeClosestPoint<PXYZ, PXYZ> icp;
+        icp.setMaxCorrespondenceDistance(max_dist);
+        icp.setMaximumIterations(iters);
+        icp.setTransformationEpsilon(1e-8);
+        icp.setInputSource(src);
+        icp.setInputTarget(tgt);
+        pcl::PointCloud<PXYZ> o;
+        icp.align(o, guess);
+        return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
+      }));
   for (std::size_t i = out.size() - 6; i < out.size(); ++i) {
     out[i].src_points = src->size();
     out[i].tgt_points = tgt->size();
@@ -190,7 +196,8 @@ main(int argc, char** argv)
     else if (a == "--data")
       data = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: %s [--repeats N] [--csv FILE] [--data DIR]\n", argv[0]);
+      std::fprintf(
+          stderr, "usage: %s [--repeats N] [--csv FILE] [--data DIR]\n", argv[0]);
       return 1;
     }
   }
@@ -200,9 +207,11 @@ main(int argc, char** argv)
 
   auto tgt_full = pcl::make_shared<pcl::PointCloud<PXYZ>>();
   auto src_full = pcl::make_shared<pcl::PointCloud<PXYZ>>();
-  if (pcl::io::loadPCDFile(reg + "outdoor_251370668.pcd", *tgt_full) != 0 ||
-      pcl::io::loadPCDFile(reg + "outdoor_251371071.pcd", *src_full) != 0) {
-    std::fprintf(stderr, "bench_registration: cannot read the outdoor pair in %s\n", reg.c_str());
+  if (pcl::io::loadPCDFile(reg + "outdoor_251370668.pcd", *tgt_full) != 0
+      || pcl::io::loadPCDFile(reg + "outdoor_251371071.pcd", *src_full) != 0) {
+    std::fprintf(stderr,
+                 "bench_registration: cannot read the outdoor pair in %s\n",
+                 reg.c_str());
     return 1;
   }
   Eigen::Matrix4f T_ref;
@@ -213,13 +222,19 @@ main(int argc, char** argv)
   }
   // Same downsampled clouds for every method.
   const auto src = voxel<PXYZ>(src_full, 0.25f), tgt = voxel<PXYZ>(tgt_full, 0.25f);
-  runPair("outdoor", src, tgt, T_ref, perturb(T_ref, 2.0, {0.3, -0.2, 0.1}), 1.0, repeats,
+  runPair("outdoor",
+          src,
+          tgt,
+          T_ref,
+          perturb(T_ref, 2.0, {0.3, -0.2, 0.1}),
+          1.0,
+          repeats,
           results);
 
   auto bun0 = pcl::make_shared<pcl::PointCloud<PXYZ>>();
   auto bun4 = pcl::make_shared<pcl::PointCloud<PXYZ>>();
-  if (pcl::io::loadPCDFile(reg + "bun0.pcd", *bun0) == 0 &&
-      pcl::io::loadPCDFile(reg + "bun4.pcd", *bun4) == 0) {
+  if (pcl::io::loadPCDFile(reg + "bun0.pcd", *bun0) == 0
+      && pcl::io::loadPCDFile(reg + "bun4.pcd", *bun4) == 0) {
     // No ground truth for bun0/bun4: the error column is against PCL ICP's result.
     pcl::IterativeClosestPoint<PXYZ, PXYZ> ref;
     ref.setMaxCorrespondenceDistance(0.05);
@@ -229,16 +244,29 @@ main(int argc, char** argv)
     ref.setInputTarget(bun4);
     pcl::PointCloud<PXYZ> o;
     ref.align(o);
-    runPair("bunny", bun0, bun4, ref.getFinalTransformation(), Eigen::Matrix4f::Identity(),
-            0.05, repeats, results);
+    runPair("bunny",
+            bun0,
+            bun4,
+            ref.getFinalTransformation(),
+            Eigen::Matrix4f::Identity(),
+            0.05,
+            repeats,
+            results);
   }
 
   double gicp_ms = 0;
   for (const auto& r : results)
     if (r.pair == "outdoor" && r.method == "pcl::GeneralizedIterativeClosestPoint")
       gicp_ms = r.median_ms;
-  std::printf("%-8s %-40s %8s %8s %10s %10s %9s %12s\n", "pair", "method", "src", "tgt",
-              "median_ms", "err_m", "err_deg", "x_vs_GICP");
+  std::printf("%-8s %-40s %8s %8s %10s %10s %9s %12s\n",
+              "pair",
+              "method",
+              "src",
+              "tgt",
+              "median_ms",
+              "err_m",
+              "err_deg",
+              "x_vs_GICP");
   std::ostringstream s;
   s << "pair,method,src_points,tgt_points,repeats,median_ms,err_m,err_deg,converged,"
        "speedup_vs_gicp\n";
@@ -248,9 +276,16 @@ main(int argc, char** argv)
       if (q.pair == r.pair && q.method == "pcl::GeneralizedIterativeClosestPoint")
         g = q.median_ms;
     const double speedup = g / r.median_ms;
-    std::printf("%-8s %-40s %8zu %8zu %10.1f %10.4f %9.3f %12.2f%s\n", r.pair.c_str(),
-                r.method.c_str(), r.src_points, r.tgt_points, r.median_ms, r.err_t,
-                r.err_r_deg, speedup, r.converged ? "" : "  (not converged)");
+    std::printf("%-8s %-40s %8zu %8zu %10.1f %10.4f %9.3f %12.2f%s\n",
+                r.pair.c_str(),
+                r.method.c_str(),
+                r.src_points,
+                r.tgt_points,
+                r.median_ms,
+                r.err_t,
+                r.err_r_deg,
+                speedup,
+                r.converged ? "" : "  (not converged)");
     s << r.pair << "," << r.method << "," << r.src_points << "," << r.tgt_points << ","
       << repeats << "," << r.median_ms << "," << r.err_t << "," << r.err_r_deg << ","
       << (r.converged ? 1 : 0) << "," << speedup << "\n";

@@ -1,5 +1,6 @@
-// penalty_icp_pair: aligns a source PCD to a target PCD with PenaltyIterativeClosestPoint,
-// prints T_target_source and writes the aligned source for pcl_viewer.
+// penalty_icp_pair: aligns a source PCD to a target PCD with
+// PenaltyIterativeClosestPoint, prints T_target_source and writes the aligned source
+// for pcl_viewer.
 //
 //   penalty_icp_pair source.pcd target.pcd -o aligned.pcd [--penalties pen.txt]
 //       [--mode plane|gaussian|g2g] [--max-distance 1.0] [--iterations 50]
@@ -50,13 +51,14 @@ loadPenalties(const std::string& path)
     double v[12];
     for (double& x : v)
       if (!(s >> x))
-        throw std::runtime_error(path + ":" + std::to_string(n) +
-                                 ": expected 12 numbers (q, p, covariance upper triangle)");
+        throw std::runtime_error(
+            path + ":" + std::to_string(n)
+            + ": expected 12 numbers (q, p, covariance upper triangle)");
     Eigen::Matrix3d C;
     C << v[6], v[7], v[8], v[7], v[9], v[10], v[8], v[10], v[11];
     try {
-      out.emplace_back(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]),
-                       C);
+      out.emplace_back(
+          Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]), C);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": " + e.what());
     }
@@ -85,8 +87,12 @@ main(int argc, char** argv)
                                         guess_path, mode = "plane", kernel = "none";
   double max_distance = 1.0, voxel = 0.0, kernel_scale = 3.0, scale = 0.0;
   int iterations = 50;
-  app.add_option("source", source_path, "source (scan) PCD")->required()->check(CLI::ExistingFile);
-  app.add_option("target", target_path, "target (map) PCD")->required()->check(CLI::ExistingFile);
+  app.add_option("source", source_path, "source (scan) PCD")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("target", target_path, "target (map) PCD")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("-o,--output", output_path, "aligned source, binary PCD");
   app.add_option("--penalties", penalty_path, "penalty file")->check(CLI::ExistingFile);
   app.add_option("--guess", guess_path, "initial guess file")->check(CLI::ExistingFile);
@@ -113,9 +119,10 @@ main(int argc, char** argv)
       }
     }
     pcl_penalty_icp::PenaltyIterativeClosestPoint<Point, Point> icp;
-    icp.setCostMode(mode == "plane"      ? pcl_penalty_icp::CostMode::PointToPlane
-                    : mode == "gaussian" ? pcl_penalty_icp::CostMode::PointToGaussian
-                                         : pcl_penalty_icp::CostMode::GaussianToGaussian);
+    icp.setCostMode(mode == "plane" ? pcl_penalty_icp::CostMode::PointToPlane
+                    : mode == "gaussian"
+                        ? pcl_penalty_icp::CostMode::PointToGaussian
+                        : pcl_penalty_icp::CostMode::GaussianToGaussian);
     icp.setRobustKernel({pcl_penalty_icp::parseRobustKernelType(kernel), kernel_scale});
     icp.setScale(scale);
     icp.setMaxCorrespondenceDistance(max_distance);
@@ -123,8 +130,8 @@ main(int argc, char** argv)
     icp.setTransformationEpsilon(1e-8);
     if (!penalty_path.empty())
       icp.setPenalties(loadPenalties(penalty_path));
-    const Eigen::Matrix4f guess =
-        guess_path.empty() ? Eigen::Matrix4f::Identity() : loadGuess(guess_path);
+    const Eigen::Matrix4f guess
+        = guess_path.empty() ? Eigen::Matrix4f::Identity() : loadGuess(guess_path);
     icp.setInputSource(source);
     icp.setInputTarget(target);
     Cloud aligned;
@@ -138,7 +145,8 @@ main(int argc, char** argv)
               << icp.getFinalTransformation() << "\n";
     // Write the full-resolution source, aligned.
     Cloud full;
-    pcl::transformPointCloud(*loadCloud(source_path), full, icp.getFinalTransformation());
+    pcl::transformPointCloud(
+        *loadCloud(source_path), full, icp.getFinalTransformation());
     pcl_penalty_icp::io::writeFileAtomically(output_path, [&](const std::string& tmp) {
       if (pcl::io::savePCDFileBinary(tmp, full) != 0)
         throw std::runtime_error("PCD writer failed");

@@ -24,8 +24,8 @@ NormalEquations::addTerm(const Eigen::Vector3d& p,
                          const Eigen::Vector3d& n,
                          double w)
 {
-  if (!(w > 0.0) || !std::isfinite(w) || !p.allFinite() || !q.allFinite() ||
-      !n.allFinite())
+  if (!(w > 0.0) || !std::isfinite(w) || !p.allFinite() || !q.allFinite()
+      || !n.allFinite())
     return false;
   const double r = n.dot(q - p);
   const Vector6d J = jacobian(p, n, centre_);

@@ -32,14 +32,16 @@ validateCovariance(const Eigen::Matrix3d& cov, const std::string& what)
 Penalty::Penalty(const Eigen::Vector3d& point_map,
                  const Eigen::Vector3d& point_scan,
                  const Eigen::Matrix3d& covariance)
-: point_map_(point_map), point_scan_(point_scan), covariance_(covariance)
+: point_map_(point_map)
+, point_scan_(point_scan)
+, covariance_(covariance)
 {
   if (!point_map.allFinite() || !point_scan.allFinite())
     throw std::invalid_argument("penalty point is not finite");
   validateCovariance(covariance, "penalty covariance");
   // Symmetric eigen solver: W = N diag(l) N^T, l ascending (eq. 3 applied to W_k).
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 *
-                                                    (covariance + covariance.transpose()));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(
+      0.5 * (covariance + covariance.transpose()));
   eigenvectors_ = es.eigenvectors();
   eigenvalues_ = es.eigenvalues();
 }
@@ -67,8 +69,8 @@ makeGnssAttitudePenalties(const Eigen::Vector3d& antenna_map,
                           const Eigen::Quaterniond& R_map_scan_q,
                           const AttitudePenaltyConfig& config)
 {
-  if (!(config.gravity_arm > 0.0) || !(config.heading_arm > 0.0) ||
-      !(config.roll_pitch_stddev >= 0.0) || !(config.heading_stddev >= 0.0))
+  if (!(config.gravity_arm > 0.0) || !(config.heading_arm > 0.0)
+      || !(config.roll_pitch_stddev >= 0.0) || !(config.heading_stddev >= 0.0))
     throw std::invalid_argument(
         "attitude penalty: arms must be > 0 and standard deviations >= 0");
   if (!R_map_scan_q.coeffs().allFinite() || R_map_scan_q.norm() < 1e-9)
@@ -97,8 +99,8 @@ makeGnssAttitudePenalties(const Eigen::Vector3d& antenna_map,
 
   const double sh = config.heading_arm * config.heading_stddev;
   const double sv = config.heading_arm * config.roll_pitch_stddev;
-  const Eigen::Matrix3d W3 = covariance + sh * sh * lateral * lateral.transpose() +
-                             sv * sv * z * z.transpose();
+  const Eigen::Matrix3d W3 = covariance + sh * sh * lateral * lateral.transpose()
+                             + sv * sv * z * z.transpose();
   const Eigen::Vector3d ahead = config.heading_arm * h;
   out.emplace_back(antenna_map + ahead, lever_arm_scan + R.transpose() * ahead, W3);
   return out;

@@ -66,8 +66,8 @@ parseRobustKernelType(const std::string& name)
     return RobustKernelType::GemanMcClure;
   if (n == "welsch")
     return RobustKernelType::Welsch;
-  throw std::invalid_argument("unknown robust kernel '" + name +
-                              "' (none, huber, cauchy, geman-mcclure, welsch)");
+  throw std::invalid_argument("unknown robust kernel '" + name
+                              + "' (none, huber, cauchy, geman-mcclure, welsch)");
 }
 
 std::string

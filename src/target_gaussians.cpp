@@ -25,8 +25,8 @@ gaussianFromCovariance(const Eigen::Matrix3d& covariance,
   if (es.info() != Eigen::Success)
     return g;
   Eigen::Vector3d l = es.eigenvalues();
-  const double floor =
-      std::max(params.min_eigenvalue, params.min_eigenvalue_ratio * std::max(l(2), 0.0));
+  const double floor = std::max(params.min_eigenvalue,
+                                params.min_eigenvalue_ratio * std::max(l(2), 0.0));
   for (int i = 0; i < 3; ++i)
     l(i) = std::max(l(i), floor);
   g.eigenvectors = es.eigenvectors().cast<float>();
@@ -42,13 +42,13 @@ gaussianFromNormal(const Eigen::Vector3f& normal,
 {
   PointGaussian g;
   const float len = normal.norm();
-  if (!normal.allFinite() || len < 1e-6f || !(normal_variance > 0.0) ||
-      !(tangent_variance >= normal_variance))
+  if (!normal.allFinite() || len < 1e-6f || !(normal_variance > 0.0)
+      || !(tangent_variance >= normal_variance))
     return g; // invalid: a normal must be the least uncertain axis
   const Eigen::Vector3f n = normal / len;
   // Any orthonormal completion of n.
-  const Eigen::Vector3f a =
-      std::abs(n.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
+  const Eigen::Vector3f a
+      = std::abs(n.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
   const Eigen::Vector3f t1 = n.cross(a).normalized();
   g.eigenvectors.col(0) = n;
   g.eigenvectors.col(1) = t1;
@@ -82,8 +82,7 @@ template void
 computePointGaussians<pcl::PointXYZI>(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr&,
                                       const GaussianEstimationParams&,
                                       PointGaussians&);
-template void
-computePointGaussians<pcl::PointNormal>(
+template void computePointGaussians<pcl::PointNormal>(
     const pcl::PointCloud<pcl::PointNormal>::ConstPtr&,
     const GaussianEstimationParams&,
     PointGaussians&);

@@ -9,18 +9,18 @@
 
 namespace pcl_penalty_icp {
 
-/** \brief Drop-in parallel version of CorrespondenceEstimation::determineCorrespondences
- * (reciprocal correspondences are inherited unchanged). Non-finite source points get no
- * correspondence. */
+/** \brief Drop-in parallel version of
+ * CorrespondenceEstimation::determineCorrespondences (reciprocal correspondences are
+ * inherited unchanged). Non-finite source points get no correspondence. */
 template <typename PointSource, typename PointTarget, typename Scalar = float>
 class CorrespondenceEstimationOMP
 : public pcl::registration::CorrespondenceEstimation<PointSource, PointTarget, Scalar>
 {
 public:
-  using Ptr =
-      pcl::shared_ptr<CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>;
-  using Base =
-      pcl::registration::CorrespondenceEstimation<PointSource, PointTarget, Scalar>;
+  using Ptr
+      = pcl::shared_ptr<CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>;
+  using Base
+      = pcl::registration::CorrespondenceEstimation<PointSource, PointTarget, Scalar>;
   using Base::indices_;
   using Base::initCompute;
   using Base::input_;
@@ -54,8 +54,8 @@ public:
         if (!std::isfinite(ps.x) || !std::isfinite(ps.y) || !std::isfinite(ps.z))
           continue;
         pcl::copyPoint(ps, pt);
-        if (tree_->nearestKSearch(pt, 1, index, distance) < 1 ||
-            distance[0] > max_dist_sqr)
+        if (tree_->nearestKSearch(pt, 1, index, distance) < 1
+            || distance[0] > max_dist_sqr)
           continue;
         found[i] = pcl::Correspondence(idx, index[0], distance[0]);
         ok[i] = 1;
@@ -69,10 +69,9 @@ public:
     deinitCompute();
   }
 
-  typename pcl::registration::CorrespondenceEstimationBase<PointSource,
-                                                           PointTarget,
-                                                           Scalar>::Ptr
-  clone() const override
+  typename pcl::registration::
+      CorrespondenceEstimationBase<PointSource, PointTarget, Scalar>::Ptr
+      clone() const override
   {
     return pcl::make_shared<CorrespondenceEstimationOMP>(*this);
   }

@@ -5,10 +5,10 @@
  *
  * Each term is a weighted projected residual r = n^T e, e = q - p, with p the current
  * (transformed) source point. The increment x = [omega; t] moves p to
- * c + R(omega) (p - c) + t, i.e. it rotates about a local centre c (METHOD.md: linearise
- * around the scan centroid, not the map origin). To first order
- * r(x) = r - J x with J = [((p - c) x n)^T, n^T], so the Gauss-Newton step solves
- * (sum w J^T J) x = sum w J^T r.
+ * c + R(omega) (p - c) + t, i.e. it rotates about a local centre c (METHOD.md:
+ * linearise around the scan centroid, not the map origin). To first order r(x) = r - J
+ * x with J = [((p - c) x n)^T, n^T], so the Gauss-Newton step solves (sum w J^T J) x =
+ * sum w J^T r.
  */
 #pragma once
 
@@ -28,15 +28,13 @@ public:
 
   /** \brief Adds w (n^T (q - p))^2. Non-finite input or w <= 0 is skipped (returns
    * false). */
-  bool
-  addTerm(const Eigen::Vector3d& p,
-          const Eigen::Vector3d& q,
-          const Eigen::Vector3d& n,
-          double w);
+  bool addTerm(const Eigen::Vector3d& p,
+               const Eigen::Vector3d& q,
+               const Eigen::Vector3d& n,
+               double w);
 
   /** \brief Adds another accumulator with the same centre (OpenMP reduction). */
-  void
-  merge(const NormalEquations& other);
+  void merge(const NormalEquations& other);
 
   /** \brief Multiplies every accumulated term by f (the 1/M and 1/K of eq. 4). */
   void
@@ -48,21 +46,21 @@ public:
   }
 
   /** \brief Row of the Jacobian of r = n^T e with respect to x (for tests). */
-  static Vector6d
-  jacobian(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& c);
+  static Vector6d jacobian(const Eigen::Vector3d& p,
+                           const Eigen::Vector3d& n,
+                           const Eigen::Vector3d& c);
 
   /** \brief Solves H x = g. Directions the terms do not constrain are left at zero:
    * with rotation expressed in metres (times the terms' characteristic lever arm), H is
    * eigen-decomposed and eigenvalues below `relative_threshold` times the largest are
    * treated as null (pseudo-inverse).
    * \param[out] rank number of constrained directions (optional). */
-  Vector6d
-  solve(double relative_threshold = 1e-9, int* rank = nullptr) const;
+  Vector6d solve(double relative_threshold = 1e-9, int* rank = nullptr) const;
 
   /** \brief The 4x4 transform of increment x about centre c: R(omega) exactly
    * (axis-angle), translation c + t - R c. */
-  static Eigen::Matrix4d
-  incrementToTransform(const Vector6d& x, const Eigen::Vector3d& centre);
+  static Eigen::Matrix4d incrementToTransform(const Vector6d& x,
+                                              const Eigen::Vector3d& centre);
 
   /** \brief H = sum w J^T J (full symmetric matrix). */
   Matrix6d

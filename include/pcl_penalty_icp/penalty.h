@@ -16,8 +16,8 @@ namespace pcl_penalty_icp {
 
 /** \brief Throws std::invalid_argument (message starts with `what`) unless `cov` is a
  * finite, symmetric (relative tolerance 1e-9) and positive-definite 3x3 matrix. */
-void
-validateCovariance(const Eigen::Matrix3d& cov, const std::string& what = "covariance");
+void validateCovariance(const Eigen::Matrix3d& cov,
+                        const std::string& what = "covariance");
 
 /** \brief One penalty: e_k = q_k - T p_k (eq. 5) with covariance W_k.
  *
@@ -63,8 +63,7 @@ public:
     return eigenvalues_;
   }
   /** \brief e^T W_k^-1 e for e = q_k - T p_k. */
-  double
-  mahalanobisSquared(const Eigen::Isometry3d& T_map_scan) const;
+  double mahalanobisSquared(const Eigen::Isometry3d& T_map_scan) const;
 
 private:
   Eigen::Vector3d point_map_;
@@ -78,18 +77,18 @@ using Penalties = std::vector<Penalty>;
 
 /** \brief GNSS penalty: q = antenna position in the map (ENU) frame, p = the antenna in
  * the scan frame (scan origin + lever arm), W = the receiver's position covariance. */
-Penalty
-makeGnssPenalty(const Eigen::Vector3d& antenna_map,
-                const Eigen::Matrix3d& covariance,
-                const Eigen::Vector3d& lever_arm_scan = Eigen::Vector3d::Zero());
+Penalty makeGnssPenalty(const Eigen::Vector3d& antenna_map,
+                        const Eigen::Matrix3d& covariance,
+                        const Eigen::Vector3d& lever_arm_scan
+                        = Eigen::Vector3d::Zero());
 
 /** \brief Geometry and uncertainty of the two attitude points. */
 struct AttitudePenaltyConfig
 {
-  double gravity_arm = 10.0;         ///< m: the second point lies this far below (-z)
-  double heading_arm = 10.0;         ///< m: the third point lies this far along heading
-  double roll_pitch_stddev = 0.003;  ///< rad, IMU roll/pitch (MTi-30: ~0.2 deg)
-  double heading_stddev = 0.05;      ///< rad, heading after GNSS correction (~3 deg)
+  double gravity_arm = 10.0;        ///< m: the second point lies this far below (-z)
+  double heading_arm = 10.0;        ///< m: the third point lies this far along heading
+  double roll_pitch_stddev = 0.003; ///< rad, IMU roll/pitch (MTi-30: ~0.2 deg)
+  double heading_stddev = 0.05;     ///< rad, heading after GNSS correction (~3 deg)
 };
 
 /** \brief The three-point GNSS + attitude penalty set of the paper.
@@ -106,11 +105,11 @@ struct AttitudePenaltyConfig
  *
  * \param[in] R_map_scan orientation of the scan frame in the map frame from the IMU
  *            (heading already corrected by GNSS). */
-Penalties
-makeGnssAttitudePenalties(const Eigen::Vector3d& antenna_map,
-                          const Eigen::Matrix3d& covariance,
-                          const Eigen::Vector3d& lever_arm_scan,
-                          const Eigen::Quaterniond& R_map_scan,
-                          const AttitudePenaltyConfig& config = AttitudePenaltyConfig());
+Penalties makeGnssAttitudePenalties(const Eigen::Vector3d& antenna_map,
+                                    const Eigen::Matrix3d& covariance,
+                                    const Eigen::Vector3d& lever_arm_scan,
+                                    const Eigen::Quaterniond& R_map_scan,
+                                    const AttitudePenaltyConfig& config
+                                    = AttitudePenaltyConfig());
 
 } // namespace pcl_penalty_icp

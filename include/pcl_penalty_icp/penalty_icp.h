@@ -26,9 +26,9 @@ struct IterationRecord
   double cost = 0.0;               ///< J (eq. 4 / 7) before the step
   double point_cost = 0.0;
   double penalty_cost = 0.0;
-  double step_translation = 0.0;   ///< m, of the increment
-  double step_rotation = 0.0;      ///< rad, of the increment
-  int rank = 0;                    ///< constrained directions of the step
+  double step_translation = 0.0; ///< m, of the increment
+  double step_rotation = 0.0;    ///< rad, of the increment
+  int rank = 0;                  ///< constrained directions of the step
 };
 
 /** \brief Drop-in replacement for pcl::IterativeClosestPoint with point-to-Gaussian
@@ -60,12 +60,12 @@ class PenaltyIterativeClosestPoint
 {
 public:
   using Base = pcl::IterativeClosestPoint<PointSource, PointTarget, Scalar>;
-  using Ptr =
-      pcl::shared_ptr<PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>>;
+  using Ptr
+      = pcl::shared_ptr<PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>>;
   using ConstPtr = pcl::shared_ptr<
       const PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>>;
-  using Estimator =
-      TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>;
+  using Estimator
+      = TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>;
   using PointCloudSource = typename Base::PointCloudSource;
   using PointCloudSourcePtr = typename Base::PointCloudSourcePtr;
   using PointCloudSourceConstPtr = typename Base::PointCloudSourceConstPtr;
@@ -78,17 +78,14 @@ public:
 
   using Base::getClassName;
 
-  void
-  setInputSource(const PointCloudSourceConstPtr& cloud) override;
+  void setInputSource(const PointCloudSourceConstPtr& cloud) override;
   /** \brief Sets the target; its Gaussians are recomputed at the next align() (and
    * caller-supplied Gaussians are dropped). */
-  void
-  setInputTarget(const PointCloudTargetConstPtr& cloud) override;
+  void setInputTarget(const PointCloudTargetConstPtr& cloud) override;
 
   /** \brief Caller-supplied target Gaussians, one per target point (call after
    * setInputTarget). A size mismatch is reported at align() and fails it. */
-  void
-  setTargetGaussians(const PointGaussiansConstPtr& gaussians);
+  void setTargetGaussians(const PointGaussiansConstPtr& gaussians);
   /** \brief The target Gaussians in use (computed or supplied); may be null before
    * the first align(). */
   PointGaussiansConstPtr
@@ -96,8 +93,7 @@ public:
   {
     return target_gaussians_;
   }
-  void
-  setGaussianEstimationParams(const GaussianEstimationParams& params);
+  void setGaussianEstimationParams(const GaussianEstimationParams& params);
   const GaussianEstimationParams&
   getGaussianEstimationParams() const
   {
@@ -106,8 +102,7 @@ public:
 
   /** \brief Penalties for the next align() (eq. 4): point_map in the target frame,
    * point_scan in the source frame. */
-  void
-  setPenalties(const Penalties& penalties);
+  void setPenalties(const Penalties& penalties);
   void
   clearPenalties()
   {
@@ -188,10 +183,10 @@ public:
 protected:
   using Base::converged_;
   using Base::convergence_criteria_;
+  using Base::corr_dist_threshold_;
   using Base::correspondence_estimation_;
   using Base::correspondence_rejectors_;
   using Base::correspondences_;
-  using Base::corr_dist_threshold_;
   using Base::euclidean_fitness_epsilon_;
   using Base::final_transformation_;
   using Base::input_;
@@ -212,18 +207,14 @@ protected:
   using Base::use_reciprocal_correspondence_;
   using pcl::Registration<PointSource, PointTarget, Scalar>::tree_;
 
-  void
-  computeTransformation(PointCloudSource& output, const Matrix4& guess) override;
+  void computeTransformation(PointCloudSource& output, const Matrix4& guess) override;
 
   /** \brief Computes the target Gaussians if the target changed; false on failure. */
-  bool
-  prepareTargetGaussians();
+  bool prepareTargetGaussians();
   /** \brief Hands Gaussians, penalties and parameters to the built-in estimator. */
-  void
-  configureEstimator();
+  void configureEstimator();
   /** \brief Fails align(): PCL_ERROR, converged_ = false, output = guess applied. */
-  void
-  fail(PointCloudSource& output, const Matrix4& guess, const char* why);
+  void fail(PointCloudSource& output, const Matrix4& guess, const char* why);
 
   typename Estimator::Ptr estimator_;
   PointGaussiansConstPtr target_gaussians_;

@@ -9,8 +9,7 @@
 
 namespace pcl_penalty_icp {
 
-enum class RobustKernelType
-{
+enum class RobustKernelType {
   None,         ///< w = 1 (plain least squares; the PCL default)
   Huber,        ///< w = 1 if r <= k, else k / r
   Cauchy,       ///< w = 1 / (1 + (r/k)^2)
@@ -29,19 +28,15 @@ struct RobustKernel
   double scale = 3.0;
 
   /** \brief IRLS weight w(r) = rho'(r) / r, in [0, 1]. */
-  double
-  weight(double r) const;
+  double weight(double r) const;
   /** \brief The kernel's cost rho(r) (rho(r) ~ r^2 / 2 for small r). */
-  double
-  rho(double r) const;
+  double rho(double r) const;
 };
 
 /** \brief "none", "huber", "cauchy", "geman-mcclure" (or "gm"), "welsch"
  * (case-insensitive); throws std::invalid_argument otherwise. */
-RobustKernelType
-parseRobustKernelType(const std::string& name);
+RobustKernelType parseRobustKernelType(const std::string& name);
 
-std::string
-toString(RobustKernelType type);
+std::string toString(RobustKernelType type);
 
 } // namespace pcl_penalty_icp

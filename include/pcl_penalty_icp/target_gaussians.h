@@ -25,8 +25,7 @@ struct PointGaussian
   bool valid = false; ///< false: too few neighbours or degenerate; never used
 
   /** \brief The (clamped) covariance N diag(l) N^T. */
-  Eigen::Matrix3d
-  covariance() const;
+  Eigen::Matrix3d covariance() const;
 };
 
 using PointGaussians = std::vector<PointGaussian>;
@@ -42,46 +41,42 @@ using PointGaussiansConstPtr = pcl::shared_ptr<const PointGaussians>;
  * decomposition well conditioned for large neighbourhoods. */
 struct GaussianEstimationParams
 {
-  int k_neighbours = 20;            ///< k nearest neighbours (k > 0)
-  double radius = 0.0;              ///< m; > 0: only neighbours within it are used
-  int min_neighbours = 6;           ///< fewer valid neighbours: Gaussian invalid
-  double min_eigenvalue = 1e-4;     ///< m^2
+  int k_neighbours = 20;        ///< k nearest neighbours (k > 0)
+  double radius = 0.0;          ///< m; > 0: only neighbours within it are used
+  int min_neighbours = 6;       ///< fewer valid neighbours: Gaussian invalid
+  double min_eigenvalue = 1e-4; ///< m^2
   double min_eigenvalue_ratio = 1e-3;
 };
 
 /** \brief Gaussian from a covariance: symmetric eigen solver, then the clamp.
  * Invalid when the covariance is not finite. */
-PointGaussian
-gaussianFromCovariance(const Eigen::Matrix3d& covariance,
-                       const GaussianEstimationParams& params = {});
+PointGaussian gaussianFromCovariance(const Eigen::Matrix3d& covariance,
+                                     const GaussianEstimationParams& params = {});
 
 /** \brief A plane-like Gaussian around a known normal (e.g. from the point's
  * normal_x/y/z): variance `normal_variance` along n, `tangent_variance` across it. */
-PointGaussian
-gaussianFromNormal(const Eigen::Vector3f& normal,
-                   double normal_variance,
-                   double tangent_variance);
+PointGaussian gaussianFromNormal(const Eigen::Vector3f& normal,
+                                 double normal_variance,
+                                 double tangent_variance);
 
 /** \brief Computes one Gaussian per point of `cloud` from its neighbourhood in `tree`
- * (a pcl::KdTreeFLANN or pcl::search::Search built on `cloud`), in parallel with OpenMP. Non-finite points get invalid ones. */
+ * (a pcl::KdTreeFLANN or pcl::search::Search built on `cloud`), in parallel with
+ * OpenMP. Non-finite points get invalid ones. */
 template <typename PointT, typename SearchT>
-void
-computePointGaussians(const pcl::PointCloud<PointT>& cloud,
-                      const SearchT& tree,
-                      const GaussianEstimationParams& params,
-                      PointGaussians& out);
+void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
+                           const SearchT& tree,
+                           const GaussianEstimationParams& params,
+                           PointGaussians& out);
 
 /** \brief Same, building its own KdTreeFLANN. */
 template <typename PointT>
-void
-computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
-                      const GaussianEstimationParams& params,
-                      PointGaussians& out);
+void computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                           const GaussianEstimationParams& params,
+                           PointGaussians& out);
 
 /** \brief The median l1 of the valid Gaussians (0 when none): the map's squared plane
  * thickness, whose inverse is the default scale s of eq. 7. */
-double
-medianSmallestEigenvalue(const PointGaussians& gaussians);
+double medianSmallestEigenvalue(const PointGaussians& gaussians);
 
 } // namespace pcl_penalty_icp
 

@@ -15,21 +15,21 @@
 namespace pcl_penalty_icp {
 
 /** \brief How a correspondence enters the cost. */
-enum class CostMode
-{
-  PointToPlane,      ///< eq. 7: s (e^T n1)^2, n1 = smallest eigenvector (or point normal)
-  PointToGaussian,   ///< eq. 3: sum_i (e^T n_i)^2 / l_i of the target Gaussian
+enum class CostMode {
+  PointToPlane,    ///< eq. 7: s (e^T n1)^2, n1 = smallest eigenvector (or point normal)
+  PointToGaussian, ///< eq. 3: sum_i (e^T n_i)^2 / l_i of the target Gaussian
   GaussianToGaussian ///< eq. 3 with W = Sigma_q + R Sigma_p R^T
 };
 
 /** \brief Per-step diagnostics of the estimator (the last call). */
 struct EstimateDiagnostics
 {
-  Matrix6d hessian = Matrix6d::Zero(); ///< normalised, parametrisation of NormalEquations
+  Matrix6d hessian
+      = Matrix6d::Zero(); ///< normalised, parametrisation of NormalEquations
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(); ///< linearisation centre c
-  double cost = 0.0;          ///< J of eq. 4 / eq. 7 before the step
-  double point_cost = 0.0;    ///< (1/M) part
-  double penalty_cost = 0.0;  ///< (1/K) part
+  double cost = 0.0;               ///< J of eq. 4 / eq. 7 before the step
+  double point_cost = 0.0;         ///< (1/M) part
+  double penalty_cost = 0.0;       ///< (1/K) part
   std::size_t correspondences = 0; ///< M actually used
   std::size_t penalties = 0;       ///< K
   int rank = 0;                    ///< constrained directions of the step
@@ -71,8 +71,8 @@ public:
       TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>>;
   using ConstPtr = pcl::shared_ptr<
       const TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>>;
-  using Base =
-      pcl::registration::TransformationEstimation<PointSource, PointTarget, Scalar>;
+  using Base
+      = pcl::registration::TransformationEstimation<PointSource, PointTarget, Scalar>;
   using Matrix4 = typename Base::Matrix4;
   using PointCloudSource = pcl::PointCloud<PointSource>;
   using PointCloudTarget = pcl::PointCloud<PointTarget>;
@@ -83,38 +83,34 @@ public:
   ~TransformationEstimationPointToGaussian() override = default;
 
   /** \brief Correspondences src[i] <-> tgt[i]. */
-  void
-  estimateRigidTransformation(const PointCloudSource& cloud_src,
-                              const PointCloudTarget& cloud_tgt,
-                              Matrix4& transformation_matrix) const override;
+  void estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                   const PointCloudTarget& cloud_tgt,
+                                   Matrix4& transformation_matrix) const override;
   /** \brief Correspondences src[indices_src[i]] <-> tgt[i]. */
-  void
-  estimateRigidTransformation(const PointCloudSource& cloud_src,
-                              const pcl::Indices& indices_src,
-                              const PointCloudTarget& cloud_tgt,
-                              Matrix4& transformation_matrix) const override;
+  void estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                   const pcl::Indices& indices_src,
+                                   const PointCloudTarget& cloud_tgt,
+                                   Matrix4& transformation_matrix) const override;
   /** \brief Correspondences src[indices_src[i]] <-> tgt[indices_tgt[i]]. */
-  void
-  estimateRigidTransformation(const PointCloudSource& cloud_src,
-                              const pcl::Indices& indices_src,
-                              const PointCloudTarget& cloud_tgt,
-                              const pcl::Indices& indices_tgt,
-                              Matrix4& transformation_matrix) const override;
+  void estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                   const pcl::Indices& indices_src,
+                                   const PointCloudTarget& cloud_tgt,
+                                   const pcl::Indices& indices_tgt,
+                                   Matrix4& transformation_matrix) const override;
   /** \brief Correspondences given as pcl::Correspondences. */
-  void
-  estimateRigidTransformation(const PointCloudSource& cloud_src,
-                              const PointCloudTarget& cloud_tgt,
-                              const pcl::Correspondences& correspondences,
-                              Matrix4& transformation_matrix) const override;
+  void estimateRigidTransformation(const PointCloudSource& cloud_src,
+                                   const PointCloudTarget& cloud_tgt,
+                                   const pcl::Correspondences& correspondences,
+                                   Matrix4& transformation_matrix) const override;
 
   /** \brief The cost J of eq. 4 / eq. 7 after applying the increment `T_increment` to
    * the (transformed) source and to the penalties, for the same correspondences,
    * without taking a step (for Jacobian checks and tests). */
-  double
-  computeCost(const PointCloudSource& cloud_src,
-              const PointCloudTarget& cloud_tgt,
-              const pcl::Correspondences& correspondences,
-              const Eigen::Matrix4d& T_increment = Eigen::Matrix4d::Identity()) const;
+  double computeCost(const PointCloudSource& cloud_src,
+                     const PointCloudTarget& cloud_tgt,
+                     const pcl::Correspondences& correspondences,
+                     const Eigen::Matrix4d& T_increment
+                     = Eigen::Matrix4d::Identity()) const;
 
   void
   setCostMode(CostMode mode)
@@ -206,23 +202,20 @@ protected:
   };
 
   /** \brief Builds the normalised normal equations for the given pairs. */
-  NormalEquations
-  accumulate(const PointCloudSource& src,
-             const PointCloudTarget& tgt,
-             const std::vector<Pair>& pairs,
-             const Eigen::Matrix4d& T_increment,
-             EstimateDiagnostics& diag) const;
+  NormalEquations accumulate(const PointCloudSource& src,
+                             const PointCloudTarget& tgt,
+                             const std::vector<Pair>& pairs,
+                             const Eigen::Matrix4d& T_increment,
+                             EstimateDiagnostics& diag) const;
 
   /** \brief accumulate + solve + diagnostics, writing the increment. */
-  void
-  estimate(const PointCloudSource& src,
-           const PointCloudTarget& tgt,
-           const std::vector<Pair>& pairs,
-           Matrix4& transformation_matrix) const;
+  void estimate(const PointCloudSource& src,
+                const PointCloudTarget& tgt,
+                const std::vector<Pair>& pairs,
+                Matrix4& transformation_matrix) const;
 
   /** \brief The target Gaussian of one target point; false if none or invalid. */
-  bool
-  targetGaussian(const PointCloudTarget& tgt, int i, PointGaussian& g) const;
+  bool targetGaussian(const PointCloudTarget& tgt, int i, PointGaussian& g) const;
 
   CostMode mode_ = CostMode::PointToPlane;
   double scale_ = 1.0 / (0.03 * 0.03);

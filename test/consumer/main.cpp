@@ -22,11 +22,12 @@ run()
       p.z = static_cast<float>(0.3 * std::sin(x) * std::cos(y) + 0.02 * x * y);
       target->push_back(p);
     }
-  Eigen::Affine3f T = Eigen::Translation3f(0.1f, -0.05f, 0.02f) *
-                      Eigen::AngleAxisf(0.03f, Eigen::Vector3f::UnitZ());
+  Eigen::Affine3f T = Eigen::Translation3f(0.1f, -0.05f, 0.02f)
+                      * Eigen::AngleAxisf(0.03f, Eigen::Vector3f::UnitZ());
   auto source = pcl::make_shared<pcl::PointCloud<P>>();
   pcl::transformPointCloud(*target, *source, T.inverse());
-  pcl_penalty_icp::PenaltyIterativeClosestPoint<P, P> icp; // was pcl::IterativeClosestPoint
+  pcl_penalty_icp::PenaltyIterativeClosestPoint<P, P>
+      icp; // was pcl::IterativeClosestPoint
   icp.setInputSource(source);
   icp.setInputTarget(target);
   icp.setMaxCorrespondenceDistance(0.5);
@@ -36,8 +37,10 @@ run()
   pcl::PointCloud<P> out;
   icp.align(out);
   const float err = (icp.getFinalTransformation() - T.matrix()).cwiseAbs().maxCoeff();
-  std::printf("%s: converged %d, max matrix error %g\n", icp.getClassName().c_str(),
-              icp.hasConverged(), err);
+  std::printf("%s: converged %d, max matrix error %g\n",
+              icp.getClassName().c_str(),
+              icp.hasConverged(),
+              err);
   return icp.hasConverged() && err < 1e-3f;
 }
 

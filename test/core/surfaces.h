@@ -100,10 +100,10 @@ makeCorridor(double step = 0.2)
 inline Eigen::Matrix4d
 makeTransformD(double roll, double pitch, double yaw, const Eigen::Vector3d& t)
 {
-  Eigen::Affine3d T = Eigen::Translation3d(t) *
-                      Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                      Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  Eigen::Affine3d T = Eigen::Translation3d(t)
+                      * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())
+                      * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY())
+                      * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
   return T.matrix();
 }
 

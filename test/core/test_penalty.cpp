@@ -38,7 +38,8 @@ TEST(Penalty, DecompositionEqualsMahalanobis)
     }
     const double expected = e.dot(W.inverse() * e);
     EXPECT_NEAR(sum, expected, 1e-9 * std::max(1.0, expected));
-    EXPECT_NEAR(p.mahalanobisSquared(Eigen::Isometry3d::Identity()), expected,
+    EXPECT_NEAR(p.mahalanobisSquared(Eigen::Isometry3d::Identity()),
+                expected,
                 1e-9 * std::max(1.0, expected));
   }
 }
@@ -81,9 +82,9 @@ TEST(Penalty, GnssPenaltyPlacesAntenna)
 
 TEST(Penalty, AttitudePenaltiesCoincideAtTheImuPose)
 {
-  const Eigen::Quaterniond R(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond R(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())
+                             * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY())
+                             * Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitX()));
   const Eigen::Vector3d lever(0.1, -0.2, 0.9), antenna(5, -3, 2);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R.toRotationMatrix();
@@ -91,8 +92,8 @@ TEST(Penalty, AttitudePenaltiesCoincideAtTheImuPose)
   AttitudePenaltyConfig cfg;
   cfg.gravity_arm = 7;
   cfg.heading_arm = 12;
-  const Penalties ps =
-      makeGnssAttitudePenalties(antenna, 1e-4 * Eigen::Matrix3d::Identity(), lever, R, cfg);
+  const Penalties ps = makeGnssAttitudePenalties(
+      antenna, 1e-4 * Eigen::Matrix3d::Identity(), lever, R, cfg);
   ASSERT_EQ(ps.size(), 3u);
   for (const auto& p : ps)
     EXPECT_NEAR(p.mahalanobisSquared(T), 0.0, 1e-9);
@@ -106,7 +107,10 @@ TEST(Penalty, AttitudePenaltiesCoincideAtTheImuPose)
   Tp.translation() = antenna - Tp.linear() * lever;
   EXPECT_NEAR(ps[0].mahalanobisSquared(Tp), 0.0, 1e-9);
   EXPECT_GT(ps[1].mahalanobisSquared(Tp), 10.0);
-  EXPECT_THROW(makeGnssAttitudePenalties(antenna, Eigen::Matrix3d::Identity(), lever, R,
+  EXPECT_THROW(makeGnssAttitudePenalties(antenna,
+                                         Eigen::Matrix3d::Identity(),
+                                         lever,
+                                         R,
                                          AttitudePenaltyConfig{-1, 10, 0.01, 0.01}),
                std::invalid_argument);
 }

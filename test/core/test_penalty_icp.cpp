@@ -1,6 +1,6 @@
-// PenaltyIterativeClosestPoint: known transforms on analytic surfaces (over point types,
-// noise and cost modes), drop-in use through pcl::Registration, degenerate geometry with
-// and without GNSS, bad input, diagnostics.
+// PenaltyIterativeClosestPoint: known transforms on analytic surfaces (over point
+// types, noise and cost modes), drop-in use through pcl::Registration, degenerate
+// geometry with and without GNSS, bad input, diagnostics.
 #include "surfaces.h"
 
 #include <pcl_penalty_icp/penalty_icp.h>
@@ -58,9 +58,9 @@ perturbations()
 }
 } // namespace
 
-template <typename PointT>
-class KnownTransform : public ::testing::Test
-{};
+template <typename PointT> class KnownTransform : public ::testing::Test
+{
+};
 using PointTypes = ::testing::Types<pcl::PointXYZ, pcl::PointXYZI, pcl::PointNormal>;
 TYPED_TEST_SUITE(KnownTransform, PointTypes);
 
@@ -73,14 +73,16 @@ TYPED_TEST(KnownTransform, RecoveredFromPerturbedGuesses)
     auto scene2 = ppi_test::makeScene<PointT>(sigma, 12);
     auto src = pcl::make_shared<pcl::PointCloud<PointT>>();
     pcl::transformPointCloud(*scene2, *src, Eigen::Matrix4f(T_true.inverse()));
-    for (CostMode mode :
-         {CostMode::PointToPlane, CostMode::PointToGaussian, CostMode::GaussianToGaussian}) {
+    for (CostMode mode : {CostMode::PointToPlane,
+                          CostMode::PointToGaussian,
+                          CostMode::GaussianToGaussian}) {
       PenaltyIterativeClosestPoint<PointT, PointT> icp;
       configure<PointT>(icp);
       icp.setCostMode(mode);
       for (const auto& d : perturbations()) {
         bool ok = false;
-        const Eigen::Matrix4f T = alignThroughBase<PointT>(icp, src, tgt, d * T_true, &ok);
+        const Eigen::Matrix4f T
+            = alignThroughBase<PointT>(icp, src, tgt, d * T_true, &ok);
         const auto [et, er] = poseError(T, T_true);
         EXPECT_TRUE(ok);
         EXPECT_LT(et, 0.02) << "sigma " << sigma << " mode " << int(mode);
@@ -97,8 +99,8 @@ TEST(PenaltyIcp, DropInForPclIcpWithRejectorsAndCriteria)
   const Eigen::Matrix4f T_true = makeTransform(0.01, 0.01, -0.08, {0.2, 0.15, -0.05});
   auto tgt = ppi_test::makeScene<P>(0.005, 1);
   auto src = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::transformPointCloud(*ppi_test::makeScene<P>(0.005, 2), *src,
-                           Eigen::Matrix4f(T_true.inverse()));
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<P>(0.005, 2), *src, Eigen::Matrix4f(T_true.inverse()));
 
   pcl::IterativeClosestPoint<P, P> pcl_icp;
   PenaltyIterativeClosestPoint<P, P> ours;
@@ -109,7 +111,8 @@ TEST(PenaltyIcp, DropInForPclIcpWithRejectorsAndCriteria)
     reg->addCorrespondenceRejector(
         pcl::make_shared<pcl::registration::CorrespondenceRejectorOneToOne>());
     bool ok = false;
-    const Eigen::Matrix4f T = alignThroughBase<P>(*reg, src, tgt, Eigen::Matrix4f::Identity(), &ok);
+    const Eigen::Matrix4f T
+        = alignThroughBase<P>(*reg, src, tgt, Eigen::Matrix4f::Identity(), &ok);
     errors.push_back(poseError(T, T_true).first);
     EXPECT_TRUE(std::isfinite(reg->getFitnessScore())) << reg->getClassName();
   }
@@ -127,8 +130,8 @@ TEST(PenaltyIcp, DropInForPclIcpWithRejectorsAndCriteria)
   pcl::PointCloud<P> out;
   ours.align(out, makeTransform(0, 0, 0, {0.3, 0, 0}));
   EXPECT_EQ(ours.getConvergeCriteria()->getConvergenceState(),
-            pcl::registration::DefaultConvergenceCriteria<float>::
-                CONVERGENCE_CRITERIA_ITERATIONS);
+            pcl::registration::DefaultConvergenceCriteria<
+                float>::CONVERGENCE_CRITERIA_ITERATIONS);
   EXPECT_EQ(ours.getTrace().size(), 2u);
 }
 
@@ -137,8 +140,8 @@ TEST(PenaltyIcp, TraceHessianAndGaussiansOncePerTarget)
   using P = pcl::PointXYZ;
   auto tgt = ppi_test::makeScene<P>(0.01, 1);
   auto src = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::transformPointCloud(*ppi_test::makeScene<P>(0.01, 2), *src,
-                           makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<P>(0.01, 2), *src, makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
   PenaltyIterativeClosestPoint<P, P> icp;
   configure<P>(icp);
   icp.setInputSource(src);
@@ -163,7 +166,8 @@ TEST(PenaltyIcp, TraceHessianAndGaussiansOncePerTarget)
   EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-9 * H.cwiseAbs().maxCoeff());
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(H);
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
-  EXPECT_NEAR(icp.getScale(), 1.0 / medianSmallestEigenvalue(*g1), 1e-6 * icp.getScale());
+  EXPECT_NEAR(
+      icp.getScale(), 1.0 / medianSmallestEigenvalue(*g1), 1e-6 * icp.getScale());
 }
 
 namespace {
@@ -202,8 +206,8 @@ TEST(PenaltyIcp, SinglePlaneWithAndWithoutGnss)
   // Truth: identity. Guess: off in-plane (unobservable) and in height (observable).
   const Eigen::Matrix4f guess = makeTransform(0, 0, 0.1, {0.6, -0.4, 0.3});
   const Eigen::Matrix4f T = alignDegenerate<P>(tgt, src, guess, {});
-  EXPECT_NEAR(T(2, 3), 0.0, 1e-3);           // height corrected by the plane
-  EXPECT_NEAR(T(0, 3), guess(0, 3), 1e-3);   // in-plane: left where it was
+  EXPECT_NEAR(T(2, 3), 0.0, 1e-3);         // height corrected by the plane
+  EXPECT_NEAR(T(0, 3), guess(0, 3), 1e-3); // in-plane: left where it was
   EXPECT_NEAR(T(1, 3), guess(1, 3), 1e-3);
   EXPECT_NEAR(std::atan2(T(1, 0), T(0, 0)), 0.1, 1e-3);
 
@@ -239,8 +243,11 @@ TEST(PenaltyIcp, CorridorWithAndWithoutGnss)
   EXPECT_NEAR((T * c).y(), (guess * c).y(), 1e-4);
   const Eigen::Vector3d sd(0.03, 0.03, 0.06);
   const Eigen::Matrix4f Tg = alignDegenerate<P>(
-      tgt, src, guess,
-      {makeGnssPenalty({0, 0.04, 0}, sd.cwiseAbs2().asDiagonal(), Eigen::Vector3d::Zero())});
+      tgt,
+      src,
+      guess,
+      {makeGnssPenalty(
+          {0, 0.04, 0}, sd.cwiseAbs2().asDiagonal(), Eigen::Vector3d::Zero())});
   EXPECT_LT(std::abs(Tg(1, 3) - 0.04), 3 * sd.y());
   EXPECT_NEAR(Tg(0, 3), 0.0, 5e-3);
 }
@@ -259,7 +266,8 @@ TEST(PenaltyIcp, ScaleMovesTheBalanceBetweenGeometryAndGnss)
     configure<P>(icp);
     icp.setScale(s);
     icp.setPenalties(pen);
-    const Eigen::Matrix4f T = alignThroughBase<P>(icp, src, tgt, Eigen::Matrix4f::Identity());
+    const Eigen::Matrix4f T
+        = alignThroughBase<P>(icp, src, tgt, Eigen::Matrix4f::Identity());
     const double pulled = T(0, 3) / fix.x();
     EXPECT_GT(pulled, previous) << "s = " << s; // smaller s: GNSS weighs more
     previous = pulled;
@@ -268,7 +276,8 @@ TEST(PenaltyIcp, ScaleMovesTheBalanceBetweenGeometryAndGnss)
 }
 
 class Kernels : public ::testing::TestWithParam<RobustKernelType>
-{};
+{
+};
 
 TEST_P(Kernels, RecoverTransformWithOutliers)
 {
@@ -276,8 +285,8 @@ TEST_P(Kernels, RecoverTransformWithOutliers)
   const Eigen::Matrix4f T_true = makeTransform(0.02, -0.01, 0.1, {0.3, -0.2, 0.1});
   auto tgt = ppi_test::makeScene<P>(0.01, 1);
   auto src = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::transformPointCloud(*ppi_test::makeScene<P>(0.01, 2), *src,
-                           Eigen::Matrix4f(T_true.inverse()));
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<P>(0.01, 2), *src, Eigen::Matrix4f(T_true.inverse()));
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-10, 10), h(0.2f, 1.2f);
   const std::size_t n = src->size();
@@ -287,7 +296,8 @@ TEST_P(Kernels, RecoverTransformWithOutliers)
   configure<P>(icp);
   icp.setMaxCorrespondenceDistance(1.0);
   icp.setRobustKernel({GetParam(), 2.0});
-  const Eigen::Matrix4f T = alignThroughBase<P>(icp, src, tgt, Eigen::Matrix4f::Identity());
+  const Eigen::Matrix4f T
+      = alignThroughBase<P>(icp, src, tgt, Eigen::Matrix4f::Identity());
   const auto [et, er] = poseError(T, T_true);
   EXPECT_LT(et, 0.03) << toString(GetParam());
   EXPECT_LT(er, 0.3 * kDeg) << toString(GetParam());
@@ -306,8 +316,8 @@ TEST(PenaltyIcp, BadInput)
   const Eigen::Matrix4f T_true = makeTransform(0, 0, 0.1, {0.3, 0.1, 0});
   auto tgt = ppi_test::makeScene<P>(0.0, 1);
   auto src = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::transformPointCloud(*ppi_test::makeScene<P>(0.0, 2), *src,
-                           Eigen::Matrix4f(T_true.inverse()));
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<P>(0.0, 2), *src, Eigen::Matrix4f(T_true.inverse()));
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   for (int i = 0; i < 200; ++i) {
@@ -321,7 +331,8 @@ TEST(PenaltyIcp, BadInput)
     PenaltyIterativeClosestPoint<P, P> icp;
     configure<P>(icp);
     bool ok = false;
-    const Eigen::Matrix4f T = alignThroughBase<P>(icp, src, tgt, Eigen::Matrix4f::Identity(), &ok);
+    const Eigen::Matrix4f T
+        = alignThroughBase<P>(icp, src, tgt, Eigen::Matrix4f::Identity(), &ok);
     EXPECT_TRUE(ok);
     EXPECT_LT(poseError(T, T_true).first, 0.01); // NaN/Inf points ignored
   }

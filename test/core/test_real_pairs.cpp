@@ -122,11 +122,13 @@ TEST(RealPairs, BunnyKnownTransformAndBun0ToBun4)
   ASSERT_EQ(bun0->size(), 397u);
   ASSERT_EQ(bun4->size(), 361u);
   // 1. A known transform of the real scan is recovered.
-  const Eigen::Matrix4f T_true = makeTransform(3 * kDeg, -2 * kDeg, 5 * kDeg, {0.01, -0.005, 0.008});
+  const Eigen::Matrix4f T_true
+      = makeTransform(3 * kDeg, -2 * kDeg, 5 * kDeg, {0.01, -0.005, 0.008});
   auto moved = pcl::make_shared<pcl::PointCloud<P>>();
   pcl::transformPointCloudWithNormals(*bun0, *moved, Eigen::Matrix4f(T_true.inverse()));
-  for (CostMode mode :
-       {CostMode::PointToPlane, CostMode::PointToGaussian, CostMode::GaussianToGaussian}) {
+  for (CostMode mode : {CostMode::PointToPlane,
+                        CostMode::PointToGaussian,
+                        CostMode::GaussianToGaussian}) {
     PenaltyIterativeClosestPoint<P, P> icp;
     icp.setCostMode(mode);
     icp.setGaussianEstimationParams({10, 0.0, 5, 1e-7, 1e-3});
@@ -162,12 +164,18 @@ TEST(RealPairs, BunnyKnownTransformAndBun0ToBun4)
   icp.setInputTarget(bun4);
   icp.align(out);
   EXPECT_TRUE(icp.hasConverged());
-  const auto [et, er] = poseError(icp.getFinalTransformation(), ref.getFinalTransformation());
-  const double angle = Eigen::AngleAxisf(Eigen::Matrix3f(
-      icp.getFinalTransformation().topLeftCorner<3, 3>())).angle();
-  const double ref_angle = Eigen::AngleAxisf(Eigen::Matrix3f(
-      ref.getFinalTransformation().topLeftCorner<3, 3>())).angle();
-  EXPECT_LT(et, 0.01) << icp.getFinalTransformation() << "\n\n" << ref.getFinalTransformation();
+  const auto [et, er]
+      = poseError(icp.getFinalTransformation(), ref.getFinalTransformation());
+  const double angle
+      = Eigen::AngleAxisf(
+            Eigen::Matrix3f(icp.getFinalTransformation().topLeftCorner<3, 3>()))
+            .angle();
+  const double ref_angle
+      = Eigen::AngleAxisf(
+            Eigen::Matrix3f(ref.getFinalTransformation().topLeftCorner<3, 3>()))
+            .angle();
+  EXPECT_LT(et, 0.01) << icp.getFinalTransformation() << "\n\n"
+                      << ref.getFinalTransformation();
   EXPECT_LT(er, 4 * kDeg) << angle / kDeg << " vs " << ref_angle / kDeg;
   EXPECT_NEAR(ref_angle, 28.3 * kDeg, 0.5 * kDeg); // PCL's own reference value
   EXPECT_LT(icp.getFitnessScore(), 1.3 * ref.getFitnessScore());

@@ -6,7 +6,8 @@
 using namespace pcl_penalty_icp;
 
 class KernelTest : public ::testing::TestWithParam<RobustKernelType>
-{};
+{
+};
 
 TEST_P(KernelTest, WeightIsDerivativeOfRhoOverR)
 {

@@ -18,9 +18,9 @@ TEST(TargetGaussians, PlaneNormalAndClamp)
     ASSERT_TRUE(gi.valid);
     EXPECT_NEAR(std::abs(gi.eigenvectors.col(0).z()), 1.0, 1e-5);
     // A perfect plane has l1 = 0: clamped to the floor.
-    EXPECT_NEAR(gi.eigenvalues(0), std::max(params.min_eigenvalue,
-                                            params.min_eigenvalue_ratio *
-                                                gi.eigenvalues(2)),
+    EXPECT_NEAR(gi.eigenvalues(0),
+                std::max(params.min_eigenvalue,
+                         params.min_eigenvalue_ratio * gi.eigenvalues(2)),
                 1e-7);
     EXPECT_LE(gi.eigenvalues(0), gi.eigenvalues(1));
     EXPECT_LE(gi.eigenvalues(1), gi.eigenvalues(2));
@@ -74,6 +74,7 @@ TEST(TargetGaussians, FromCovarianceAndNormal)
   PointGaussian gn = gaussianFromNormal({0, 2, 0}, 1e-4, 1.0);
   ASSERT_TRUE(gn.valid);
   EXPECT_NEAR(gn.eigenvectors.col(0).y(), 1.0, 1e-6);
-  EXPECT_TRUE(gn.covariance().isApprox(Eigen::Vector3d(1, 1e-4, 1).asDiagonal().toDenseMatrix(), 1e-5));
+  EXPECT_TRUE(gn.covariance().isApprox(
+      Eigen::Vector3d(1, 1e-4, 1).asDiagonal().toDenseMatrix(), 1e-5));
   EXPECT_FALSE(gaussianFromNormal({0, 0, 0}, 1e-4, 1.0).valid);
 }

@@ -54,8 +54,8 @@ TEST(PointToGaussianEstimator, PointToPlaneReproducesPclLLS)
   auto tgt = ppi_test::makeScene<pcl::PointNormal>(0.0, 1);
   // Source: the target seen from another pose, with noise, so the optimum is not exact.
   auto noisy = ppi_test::makeScene<pcl::PointNormal>(0.02, 2);
-  const Eigen::Matrix4d T_true =
-      makeTransform(0.02, -0.03, 0.08, {0.3, -0.2, 0.1}).cast<double>();
+  const Eigen::Matrix4d T_true
+      = makeTransform(0.02, -0.03, 0.08, {0.3, -0.2, 0.1}).cast<double>();
   pcl::PointCloud<pcl::PointNormal> src;
   pcl::transformPointCloud(*noisy, src, Eigen::Matrix4d(T_true.inverse()));
   const auto corr = identityCorrespondences<pcl::PointNormal>(src.size());
@@ -64,7 +64,8 @@ TEST(PointToGaussianEstimator, PointToPlaneReproducesPclLLS)
                                                              pcl::PointNormal,
                                                              double>
       lls;
-  TransformationEstimationPointToGaussian<pcl::PointNormal, pcl::PointNormal, double> ours;
+  TransformationEstimationPointToGaussian<pcl::PointNormal, pcl::PointNormal, double>
+      ours;
   ours.setCostMode(CostMode::PointToPlane);
   const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
   const Eigen::Matrix4d T_lls = iterate(lls, src, *tgt, corr, I, 15);
@@ -79,7 +80,8 @@ TEST(PointToGaussianEstimator, AllOverloadsAgree)
 {
   auto tgt = ppi_test::makeScene<pcl::PointXYZ>(0.0, 1);
   pcl::PointCloud<pcl::PointXYZ> src;
-  pcl::transformPointCloud(*tgt, src, makeTransform(0.01, 0.02, -0.03, {0.1, 0.2, -0.1}));
+  pcl::transformPointCloud(
+      *tgt, src, makeTransform(0.01, 0.02, -0.03, {0.1, 0.2, -0.1}));
   auto g = pcl::make_shared<PointGaussians>();
   computePointGaussians<pcl::PointXYZ>(tgt, GaussianEstimationParams(), *g);
   TransformationEstimationPointToGaussian<pcl::PointXYZ, pcl::PointXYZ> est;
@@ -91,7 +93,8 @@ TEST(PointToGaussianEstimator, AllOverloadsAgree)
   est.estimateRigidTransformation(src, *tgt, a);
   est.estimateRigidTransformation(src, idx, *tgt, b);
   est.estimateRigidTransformation(src, idx, *tgt, idx, c);
-  est.estimateRigidTransformation(src, *tgt, identityCorrespondences<pcl::PointXYZ>(src.size()), d);
+  est.estimateRigidTransformation(
+      src, *tgt, identityCorrespondences<pcl::PointXYZ>(src.size()), d);
   EXPECT_TRUE(a.isApprox(b, 1e-6f));
   EXPECT_TRUE(a.isApprox(c, 1e-6f));
   EXPECT_TRUE(a.isApprox(d, 1e-6f));
@@ -126,13 +129,15 @@ TEST(PointToGaussianEstimator, JacobianRowsMatchFiniteDifferences)
 }
 
 class CostJacobian : public ::testing::TestWithParam<CostMode>
-{};
+{
+};
 
 TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
 {
   auto tgt = ppi_test::makeScene<pcl::PointXYZ>(0.01, 5, 0.5);
   pcl::PointCloud<pcl::PointXYZ> src;
-  pcl::transformPointCloud(*tgt, src, makeTransform(0.01, -0.01, 0.02, {0.05, -0.04, 0.03}));
+  pcl::transformPointCloud(
+      *tgt, src, makeTransform(0.01, -0.01, 0.02, {0.05, -0.04, 0.03}));
   auto g = pcl::make_shared<PointGaussians>();
   computePointGaussians<pcl::PointXYZ>(tgt, GaussianEstimationParams(), *g);
   using Est = TransformationEstimationPointToGaussian<pcl::PointXYZ, pcl::PointXYZ>;
@@ -141,8 +146,9 @@ TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
   est.setTargetGaussians(g);
   est.setSourcePointVariance(0.01 * 0.01);
   const Eigen::Matrix3d cov = Eigen::Vector3d(0.02, 0.03, 0.05).asDiagonal();
-  est.setPenalties(pcl::make_shared<Penalties>(Penalties{
-      Penalty({1, 2, 3}, {1.1, 2.05, 2.9}, cov), Penalty({-4, 0, 1}, {-4, 0.2, 1.1}, cov)}));
+  est.setPenalties(
+      pcl::make_shared<Penalties>(Penalties{Penalty({1, 2, 3}, {1.1, 2.05, 2.9}, cov),
+                                            Penalty({-4, 0, 1}, {-4, 0.2, 1.1}, cov)}));
   const auto corr = identityCorrespondences<pcl::PointXYZ>(src.size());
 
   Eigen::Matrix4f inc;
@@ -150,7 +156,8 @@ TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
   const EstimateDiagnostics d = est.getLastDiagnostics();
   const Eigen::Vector3d c = d.centre;
   auto J = [&](const Vector6d& x) {
-    return est.computeCost(src, *tgt, corr, NormalEquations::incrementToTransform(x, c));
+    return est.computeCost(
+        src, *tgt, corr, NormalEquations::incrementToTransform(x, c));
   };
   EXPECT_NEAR(J(Vector6d::Zero()), d.cost, 1e-9 * d.cost);
   // Numerical gradient and Hessian of the cost at x = 0.
@@ -171,7 +178,9 @@ TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
   // to the curvature of the rotation (small at these residuals).
   const double hs = d.hessian.cwiseAbs().maxCoeff();
   EXPECT_LT((0.5 * H - d.hessian).cwiseAbs().maxCoeff(), 2e-2 * hs)
-      << "numeric\n" << 0.5 * H << "\nanalytic\n" << d.hessian;
+      << "numeric\n"
+      << 0.5 * H << "\nanalytic\n"
+      << d.hessian;
   // The step solves H x = g = -grad / 2.
   const Eigen::Matrix4d T = inc.cast<double>();
   const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
@@ -180,7 +189,8 @@ TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
   x.head<3>() = aa.angle() * aa.axis();
   x.tail<3>() = T.topRightCorner<3, 1>() - c + R * c;
   const Vector6d lhs = d.hessian * x, rhs = -0.5 * grad;
-  EXPECT_LT((lhs - rhs).norm(), 2e-2 * rhs.norm()) << lhs.transpose() << "\n" << rhs.transpose();
+  EXPECT_LT((lhs - rhs).norm(), 2e-2 * rhs.norm()) << lhs.transpose() << "\n"
+                                                   << rhs.transpose();
   EXPECT_EQ(d.rank, 6);
   EXPECT_EQ(d.penalties, 2u);
   EXPECT_EQ(d.correspondences, src.size());
@@ -213,19 +223,20 @@ solvePenaltiesOnly(const Penalties& ps, Eigen::Matrix4d T, int iterations, int* 
 
 TEST(PointToGaussianEstimator, ThreePenaltiesRecoverFullPose)
 {
-  Eigen::Affine3d A = Eigen::Translation3d(30, -12, 4) *
-                      Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ()) *
-                      Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX());
+  Eigen::Affine3d A = Eigen::Translation3d(30, -12, 4)
+                      * Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitZ())
+                      * Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY())
+                      * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX());
   const Eigen::Matrix4d T_true = A.matrix(); // double: exactly rigid
   const Eigen::Vector3d p[3] = {{0, 0, 1}, {0, 0, -9}, {10, 0, 1}};
   Penalties ps;
   for (const auto& pk : p)
-    ps.emplace_back((T_true * pk.homogeneous()).head<3>(), pk,
+    ps.emplace_back((T_true * pk.homogeneous()).head<3>(),
+                    pk,
                     Eigen::Vector3d(1e-4, 2e-4, 4e-4).asDiagonal());
   int rank = 0;
-  const Eigen::Matrix4d T =
-      solvePenaltiesOnly(ps, ppi_test::makeTransformD(0, 0, 0.5, {28, -10, 3}), 20, &rank);
+  const Eigen::Matrix4d T = solvePenaltiesOnly(
+      ps, ppi_test::makeTransformD(0, 0, 0.5, {28, -10, 3}), 20, &rank);
   EXPECT_EQ(rank, 6);
   EXPECT_LT((T - T_true).cwiseAbs().maxCoeff(), 1e-9) << T;
 }
@@ -240,7 +251,8 @@ TEST(PointToGaussianEstimator, OnePenaltyFixesPositionOnly)
   EXPECT_EQ(rank, 3);
   EXPECT_LT(((T * lever.homogeneous()).head<3>() - antenna).norm(), 1e-9);
   // Orientation is unconstrained: left exactly where it was.
-  EXPECT_LT((T.topLeftCorner<3, 3>() - T0.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((T.topLeftCorner<3, 3>() - T0.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(),
+            1e-12);
 }
 
 TEST(PointToGaussianEstimator, AnisotropicPenaltyPullsHardestOnItsCertainAxis)
@@ -256,7 +268,12 @@ TEST(PointToGaussianEstimator, AnisotropicPenaltyPullsHardestOnItsCertainAxis)
   est.setPenalties(pcl::make_shared<Penalties>(Penalties{
       makeGnssPenalty(offset, Eigen::Vector3d(1e-4, 1.0, 1.0).asDiagonal())}));
   const Eigen::Matrix4d T = iterate<decltype(est), pcl::PointXYZ, double>(
-      est, *tgt, *tgt, corr, Eigen::Matrix4d::Identity(), 10,
+      est,
+      *tgt,
+      *tgt,
+      corr,
+      Eigen::Matrix4d::Identity(),
+      10,
       [&](const Eigen::Matrix4d& Tc) { est.setCurrentTransformation(Tc); });
   const Eigen::Vector3d moved = T.topRightCorner<3, 1>();
   EXPECT_GT(moved.x(), 0.8 * offset.x());
@@ -277,7 +294,8 @@ TEST(PointToGaussianEstimator, PlaneLeavesUnconstrainedDirections)
   TransformationEstimationPointToGaussian<pcl::PointXYZ, pcl::PointXYZ> est;
   est.setTargetGaussians(g);
   Eigen::Matrix4f inc;
-  est.estimateRigidTransformation(src, *tgt, identityCorrespondences<pcl::PointXYZ>(src.size()), inc);
+  est.estimateRigidTransformation(
+      src, *tgt, identityCorrespondences<pcl::PointXYZ>(src.size()), inc);
   EXPECT_EQ(est.getLastDiagnostics().rank, 3);
   // One step is exact for a plane; in-plane translation and yaw are untouched: the
   // rotation is about the centroid, which moves only along the normal.

@@ -17,8 +17,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::
   reg_name_ = "PenaltyIterativeClosestPoint";
   estimator_ = pcl::make_shared<Estimator>();
   transformation_estimation_ = estimator_;
-  correspondence_estimation_ =
-      pcl::make_shared<CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>();
+  correspondence_estimation_ = pcl::make_shared<
+      CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>();
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -42,7 +42,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setInputTarget(
     target_ = cloud;
     this->target_cloud_updated_ = true;
   }
-  // pcl::IterativeClosestPoint inspects PointSource here; the target's own fields count.
+  // pcl::IterativeClosestPoint inspects PointSource here; the target's own fields
+  // count.
   target_has_normals_ = pcl::traits::has_normal_v<PointTarget>;
   target_gaussians_dirty_ = true;
   target_gaussians_supplied_ = false;
@@ -93,8 +94,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareTargetGau
     }
     return true;
   }
-  if (!target_gaussians_dirty_ && target_gaussians_ &&
-      target_gaussians_->size() == target_->size())
+  if (!target_gaussians_dirty_ && target_gaussians_
+      && target_gaussians_->size() == target_->size())
     return true;
   auto g = pcl::make_shared<PointGaussians>();
   // The target tree Registration::initCompute built for the correspondence search.
@@ -113,8 +114,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
 {
   effective_scale_ = scale_;
   if (!(effective_scale_ > 0.0)) {
-    const double l1 = target_gaussians_ ? medianSmallestEigenvalue(*target_gaussians_)
-                                        : 0.0;
+    const double l1
+        = target_gaussians_ ? medianSmallestEigenvalue(*target_gaussians_) : 0.0;
     effective_scale_ = l1 > 0.0 ? 1.0 / l1 : 1.0 / (0.03 * 0.03);
   }
   if (!estimator_ || transformation_estimation_ != estimator_)
@@ -125,16 +126,15 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
   estimator_->setTargetGaussians(target_gaussians_);
   estimator_->setPenalties(penalties_);
   if (mode_ == CostMode::GaussianToGaussian) {
-    if (source_gaussians_dirty_ || !source_gaussians_ ||
-        source_gaussians_->size() != input_->size()) {
+    if (source_gaussians_dirty_ || !source_gaussians_
+        || source_gaussians_->size() != input_->size()) {
       auto g = pcl::make_shared<PointGaussians>();
       computePointGaussians<PointSource>(input_, gaussian_params_, *g);
       source_gaussians_ = g;
       source_gaussians_dirty_ = false;
     }
     estimator_->setSourceGaussians(source_gaussians_);
-  }
-  else
+  } else
     estimator_->setSourceGaussians(nullptr);
 }
 
@@ -143,9 +143,8 @@ void
 PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::fail(
     PointCloudSource& output, const Matrix4& guess, const char* why)
 {
-  PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] %s\n",
-            getClassName().c_str(),
-            why);
+  PCL_ERROR(
+      "[pcl_penalty_icp::%s::computeTransformation] %s\n", getClassName().c_str(), why);
   convergence_criteria_->setConvergenceState(
       pcl::registration::DefaultConvergenceCriteria<
           Scalar>::CONVERGENCE_CRITERIA_NO_CORRESPONDENCES);
@@ -268,7 +267,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
 
     // 4. estimate on the transformed source (penalties placed with the current pose)
     if (transformation_estimation_ == estimator_)
-      estimator_->setCurrentTransformation(final_transformation_.template cast<double>());
+      estimator_->setCurrentTransformation(
+          final_transformation_.template cast<double>());
     transformation_estimation_->estimateRigidTransformation(
         *input_transformed, *target_, *correspondences_, transformation_);
 
@@ -286,8 +286,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     }
     const Eigen::Matrix4d inc = transformation_.template cast<double>();
     rec.step_translation = inc.topRightCorner<3, 1>().norm();
-    rec.step_rotation =
-        Eigen::AngleAxisd(Eigen::Matrix3d(inc.topLeftCorner<3, 3>())).angle();
+    rec.step_rotation
+        = Eigen::AngleAxisd(Eigen::Matrix3d(inc.topLeftCorner<3, 3>())).angle();
     trace_.push_back(rec);
 
     // 5. compose
@@ -306,8 +306,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
 
     // 6. convergence
     converged_ = static_cast<bool>(*convergence_criteria_);
-  } while (convergence_criteria_->getConvergenceState() ==
-           CC::CONVERGENCE_CRITERIA_NOT_CONVERGED);
+  } while (convergence_criteria_->getConvergenceState()
+           == CC::CONVERGENCE_CRITERIA_NOT_CONVERGED);
 
   if (!final_transformation_.allFinite()) {
     PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] Diverged to a non-finite "

@@ -87,8 +87,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
     const std::ptrdiff_t end = std::min(n_pairs, (b + 1) * block);
     for (std::ptrdiff_t k = b * block; k < end; ++k) {
       const Pair& pr = pairs[k];
-      if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size() ||
-          !targetGaussian(tgt, pr.tgt, g))
+      if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size()
+          || !targetGaussian(tgt, pr.tgt, g))
         continue;
       const Eigen::Vector3d p = srcPoint(pr.src);
       const auto& qt = tgt[pr.tgt];
@@ -107,17 +107,15 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         const Eigen::Vector3d n1 = N.col(0);
         const double w = uw * kernel_.weight(sqrt_s * std::abs(n1.dot(e)));
         local.addTerm(p, q, n1, w * scale_);
-      }
-      else {
+      } else {
         Eigen::Matrix3d V = N;
         Eigen::Vector3d l = g.eigenvalues.cast<double>();
         if (mode_ == CostMode::GaussianToGaussian) {
           // W = Sigma_q + R Sigma_p R^T, decomposed again (eq. 3).
-          Eigen::Matrix3d Sp =
-              source_point_variance_ * Eigen::Matrix3d::Identity();
-          if (source_gaussians_ &&
-              static_cast<std::size_t>(pr.src) < source_gaussians_->size() &&
-              (*source_gaussians_)[pr.src].valid)
+          Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
+          if (source_gaussians_
+              && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
+              && (*source_gaussians_)[pr.src].valid)
             Sp = (*source_gaussians_)[pr.src].covariance();
           const Eigen::Matrix3d W = g.covariance() + R_abs * Sp * R_abs.transpose();
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(W);
@@ -179,12 +177,12 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::estim
     Matrix4& transformation_matrix) const
 {
   EstimateDiagnostics diag;
-  const NormalEquations ne =
-      accumulate(src, tgt, pairs, Eigen::Matrix4d::Identity(), diag);
+  const NormalEquations ne
+      = accumulate(src, tgt, pairs, Eigen::Matrix4d::Identity(), diag);
   const Vector6d x = ne.solve(degeneracy_threshold_, &diag.rank);
   last_ = diag;
-  transformation_matrix =
-      NormalEquations::incrementToTransform(x, ne.centre()).template cast<Scalar>();
+  transformation_matrix
+      = NormalEquations::incrementToTransform(x, ne.centre()).template cast<Scalar>();
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -268,7 +266,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
   pairs.reserve(correspondences.size());
   for (const auto& c : correspondences)
     if (c.index_query >= 0 && c.index_match >= 0)
-      pairs.push_back({static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
+      pairs.push_back(
+          {static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
   estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
 }
 
@@ -284,7 +283,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::compu
   pairs.reserve(correspondences.size());
   for (const auto& c : correspondences)
     if (c.index_query >= 0 && c.index_match >= 0)
-      pairs.push_back({static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
+      pairs.push_back(
+          {static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
   EstimateDiagnostics diag;
   return accumulate(cloud_src, cloud_tgt, pairs, T_increment, diag).cost();
 }
