@@ -34,3 +34,24 @@ if(benchmark_FOUND)
 else()
   message(STATUS "pcl_penalty_icp: Google Benchmark not found, no micro_benchmarks")
 endif()
+
+# bench_paper: the paper's comparison as a table (simulate -> map -> eval).
+if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_eval AND TARGET pcl_penalty_icp_sim)
+  add_executable(bench_paper bench_paper.cpp)
+  target_link_libraries(bench_paper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::eval
+    pcl_penalty_icp::sim)
+  target_compile_options(bench_paper PRIVATE ${PPI_WARNINGS})
+endif()
+
+# bench_basin: robustness basin of every method (outdoor pair + simulated forest pairs).
+if(TARGET pcl_penalty_icp_sim)
+  add_executable(bench_basin bench_basin.cpp)
+  target_link_libraries(bench_basin PRIVATE pcl_penalty_icp::pcl_penalty_icp
+    pcl_penalty_icp::io pcl_penalty_icp::sim pcl_io pcl_filters pcl_features pcl_registration)
+  target_compile_options(bench_basin PRIVATE ${PPI_WARNINGS})
+  target_compile_definitions(bench_basin PRIVATE PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}")
+  find_package(Open3D QUIET)
+  if(NOT Open3D_FOUND)
+    message(STATUS "pcl_penalty_icp: Open3D not found, bench_basin has no Open3D peers")
+  endif()
+endif()

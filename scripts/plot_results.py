@@ -1,0 +1,266 @@
+#!/usr/bin/python3
+"""Plots of the evaluation outputs (issue 6), written as PNGs plus a one-page report.
+
+Reads only files the benchmarks write:
+  --paper DIR   bench_paper's --out folder: bench_paper.csv, bench_paper.md,
+                <preset>/groundtruth.tum, <preset>/<mode>/{trajectory.tum,errors.csv,scans.csv}
+  --basin CSV   bench_basin's CSV: dataset,method,translation_m,rotation_deg,trials,
+                successes,success_rate (one row per grid cell)
+and writes into --out (default: <paper>/plots):
+  trajectories_<preset>.png  top view of the configurations over ground truth, height
+                             and pitch error over the travelled distance (the paper's
+                             z-bend figure)
+  timing_<preset>.png        time per scan and cut-map size over the run, with r_max
+                             (penalty) and without it (penalty-nocut), when present
+  basin_<dataset>.png        robustness basin: success rate per method over the grid
+  report.md                  the bench_paper table and links to the images
+
+Debian: apt-get install -y python3-matplotlib; run with /usr/bin/python3.
+"""
+
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+MODES = ["prior", "baseline", "penalty-gnss", "penalty"]
+COLOURS = {
+    "prior": "tab:orange",
+    "baseline": "tab:red",
+    "penalty-gnss": "tab:purple",
+    "penalty": "tab:blue",
+    "penalty-nocut": "tab:green",
+    "ground truth": "black",
+}
+
+
+def read_tum(path):
+    """Returns (stamps, xs, ys, zs) of a TUM trajectory."""
+    t, x, y, z = [], [], [], []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if not line or line.startswith("#"):
+                continue
+            v = [float(s) for s in line.split()]
+            if len(v) != 8:
+                raise ValueError(f"{path}: expected 8 numbers, got {len(v)}")
+            t.append(v[0])
+            x.append(v[1])
+            y.append(v[2])
+            z.append(v[3])
+    return t, x, y, z
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def column(rows, name, cast=float):
+    return [cast(r[name]) for r in rows]
+
+
+def travelled(xs, ys, zs):
+    d = [0.0]
+    for i in range(1, len(xs)):
+        d.append(d[-1] + math.dist((xs[i], ys[i], zs[i]), (xs[i - 1], ys[i - 1], zs[i - 1])))
+    return d
+
+
+def plot_trajectories(paper, preset, out_dir):
+    pdir = os.path.join(paper, preset)
+    gt_path = os.path.join(pdir, "groundtruth.tum")
+    if not os.path.exists(gt_path):
+        return None
+    gt = read_tum(gt_path)
+    gt_d = travelled(gt[1], gt[2], gt[3])
+    fig = plt.figure(figsize=(13, 8.5))
+    top = fig.add_subplot(1, 2, 1)
+    height = fig.add_subplot(2, 2, 2)
+    pitch = fig.add_subplot(2, 2, 4)
+    top.plot(gt[1], gt[2], color="black", lw=2.5, label="ground truth", zorder=1)
+    height.plot(gt_d, gt[3], color="black", lw=2.5, label="ground truth")
+    plotted = False
+    for mode in MODES:
+        traj = os.path.join(pdir, mode, "trajectory.tum")
+        if not os.path.exists(traj):
+            continue
+        t, x, y, z = read_tum(traj)
+        c = COLOURS[mode]
+        top.plot(x, y, color=c, lw=1.2, label=mode, zorder=2)
+        top.plot(x[-1:], y[-1:], "o", color=c, ms=5)
+        err_path = os.path.join(pdir, mode, "errors.csv")
+        if os.path.exists(err_path):
+            err = read_csv(err_path)
+            d = column(err, "distance")
+            pitch.plot(d, column(err, "pitch_error_deg"), color=c, lw=1.0, label=mode)
+            # Height of the estimate against ground-truth distance (same association).
+            stamps = {round(s, 6) for s in column(err, "stamp")}
+            zz = [zi for ti, zi in zip(t, z) if round(ti, 6) in stamps]
+            if len(zz) == len(d):
+                height.plot(d, zz, color=c, lw=1.0, label=mode)
+        plotted = True
+    if not plotted:
+        plt.close(fig)
+        return None
+    top.plot(gt[1][:1], gt[2][:1], "k*", ms=12, label="start")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("east x (m)")
+    top.set_ylabel("north y (m)")
+    top.set_title(f"{preset}: top view")
+    top.legend(loc="best", fontsize=8)
+    top.grid(alpha=0.3)
+    height.set_ylabel("height z (m)")
+    height.set_title("height over distance (bend shows as drift)")
+    height.grid(alpha=0.3)
+    height.legend(fontsize=7, loc="best")
+    pitch.axhline(0.0, color="black", lw=0.8)
+    pitch.set_xlabel("distance along ground truth (m)")
+    pitch.set_ylabel("pitch error (deg, nose up +)")
+    pitch.set_title("pitch error over distance")
+    pitch.grid(alpha=0.3)
+    pitch.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    path = os.path.join(out_dir, f"trajectories_{preset}.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_timing(paper, preset, out_dir):
+    pdir = os.path.join(paper, preset)
+    runs = [m for m in ["penalty", "penalty-nocut", "baseline"]
+            if os.path.exists(os.path.join(pdir, m, "scans.csv"))]
+    if not runs:
+        return None
+    fig, (ax_t, ax_n) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    for mode in runs:
+        rows = [r for r in read_csv(os.path.join(pdir, mode, "scans.csv"))
+                if r.get("skipped", "0") == "0"]
+        if not rows:
+            continue
+        idx = list(range(len(rows)))
+        label = {"penalty": "with r_max (penalty)", "penalty-nocut": "without r_max",
+                 "baseline": "with r_max (baseline)"}[mode]
+        ax_t.plot(idx, column(rows, "time_total_ms"), color=COLOURS[mode], lw=0.9,
+                  label=label)
+        ax_n.plot(idx, column(rows, "points_in_cut_map"), color=COLOURS[mode], lw=1.2,
+                  label=f"cut map, {label}")
+        if mode == runs[0]:
+            ax_n.plot(idx, column(rows, "map_size"), color="gray", lw=1.0, ls="--",
+                      label="whole map (points)")
+    ax_t.set_ylabel("time per scan (ms)")
+    ax_t.set_title(f"{preset}: mapper time per scan and reference cloud size")
+    ax_t.grid(alpha=0.3)
+    ax_t.legend(fontsize=8)
+    ax_n.set_xlabel("mapped scan")
+    ax_n.set_ylabel("points")
+    ax_n.grid(alpha=0.3)
+    ax_n.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out_dir, f"timing_{preset}.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_basin(basin_csv, out_dir):
+    rows = read_csv(basin_csv)
+    paths = []
+    for dataset in sorted({r["dataset"] for r in rows}):
+        drows = [r for r in rows if r["dataset"] == dataset]
+        methods = list(dict.fromkeys(r["method"] for r in drows))
+        trans = sorted({float(r["translation_m"]) for r in drows})
+        rots = sorted({float(r["rotation_deg"]) for r in drows})
+        ncol = min(3, len(methods))
+        nrow = math.ceil(len(methods) / ncol)
+        fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.6 * nrow), squeeze=False)
+        im = None
+        for k, method in enumerate(methods):
+            ax = axes[k // ncol][k % ncol]
+            grid = [[float("nan")] * len(rots) for _ in trans]
+            for r in drows:
+                if r["method"] == method:
+                    grid[trans.index(float(r["translation_m"]))][
+                        rots.index(float(r["rotation_deg"]))] = float(r["success_rate"])
+            im = ax.imshow(grid, origin="lower", cmap="RdYlGn", vmin=0.0, vmax=1.0,
+                           aspect="auto")
+            for i in range(len(trans)):
+                for j in range(len(rots)):
+                    if not math.isnan(grid[i][j]):
+                        ax.text(j, i, f"{100 * grid[i][j]:.0f}", ha="center", va="center",
+                                fontsize=7)
+            ax.set_xticks(range(len(rots)))
+            ax.set_xticklabels([f"{v:g}" for v in rots], fontsize=7)
+            ax.set_yticks(range(len(trans)))
+            ax.set_yticklabels([f"{v:g}" for v in trans], fontsize=7)
+            ax.set_title(method, fontsize=9)
+            ax.set_xlabel("rotation offset (deg)", fontsize=8)
+            ax.set_ylabel("translation offset (m)", fontsize=8)
+        for k in range(len(methods), nrow * ncol):
+            axes[k // ncol][k % ncol].axis("off")
+        fig.suptitle(f"robustness basin, {dataset}: success rate (%)")
+        fig.tight_layout()
+        if im is not None:
+            fig.colorbar(im, ax=axes, shrink=0.6, label="success rate")
+        path = os.path.join(out_dir, f"basin_{dataset}.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--paper", help="bench_paper output folder")
+    ap.add_argument("--basin", help="bench_basin CSV")
+    ap.add_argument("--out", help="folder for the PNGs and report.md")
+    args = ap.parse_args()
+    if not args.paper and not args.basin:
+        ap.error("give --paper and/or --basin")
+    out_dir = args.out or os.path.join(args.paper or os.path.dirname(args.basin), "plots")
+    os.makedirs(out_dir, exist_ok=True)
+
+    sections = []
+    if args.paper:
+        table = os.path.join(args.paper, "bench_paper.md")
+        presets = []
+        if os.path.exists(os.path.join(args.paper, "bench_paper.csv")):
+            presets = list(dict.fromkeys(
+                r["preset"] for r in read_csv(os.path.join(args.paper, "bench_paper.csv"))))
+        if os.path.exists(table):
+            with open(table) as f:
+                body = f.read().split("\n", 2)[-1]  # drop the file's own title
+            sections.append("## The paper's comparison (bench_paper)\n\n" + body.strip())
+        for preset in presets:
+            imgs = [p for p in (plot_trajectories(args.paper, preset, out_dir),
+                                plot_timing(args.paper, preset, out_dir)) if p]
+            if imgs:
+                sections.append(f"### {preset}\n\n" + "\n\n".join(
+                    f"![{os.path.basename(p)}]({os.path.relpath(p, out_dir)})" for p in imgs))
+    if args.basin:
+        imgs = plot_basin(args.basin, out_dir)
+        sections.append(
+            "## Robustness basin (bench_basin)\n\nSuccess rate of each method from initial "
+            "guesses offset on a grid of translation x rotation; success = final error "
+            "below the thresholds stated in the CSV's source run.\n\n" + "\n\n".join(
+                f"![{os.path.basename(p)}]({os.path.relpath(p, out_dir)})" for p in imgs))
+
+    report = os.path.join(out_dir, "report.md")
+    with open(report, "w") as f:
+        f.write("# pcl_penalty_icp: evaluation report\n\n"
+                "Generated by scripts/plot_results.py from bench_paper / bench_basin "
+                "outputs.\n\n" + "\n\n".join(sections) + "\n")
+    print(f"wrote {report}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
