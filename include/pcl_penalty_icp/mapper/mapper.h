@@ -1,0 +1,184 @@
+/**
+ * \file mapper.h
+ * \brief The mapper of Babin et al., "Large-scale 3D Mapping of Subarctic Forests"
+ *        (FSR 2019), section 3.3: per scan predict (GNSS + IMU prior) -> register
+ *        (PenaltyIterativeClosestPoint against the cut map, with penalties) -> update
+ *        (epsilon insertion). Pipeline shape after KISS-ICP.
+ *
+ * \code
+ * pcl_penalty_icp::mapper::MapperConfig config;             // paper defaults
+ * config.mode = pcl_penalty_icp::mapper::MapperMode::Penalty;
+ * pcl_penalty_icp::mapper::Mapper mapper(config, dataset.info().extrinsics);
+ * for (std::size_t i = 0; i < dataset.size(); ++i)
+ *   mapper.process(dataset.frame(i));
+ * auto map = mapper.mapCloud();                              // with normals
+ * \endcode
+ */
+#pragma once
+
+#include <pcl_penalty_icp/io/frame.h>
+#include <pcl_penalty_icp/io/trajectory_io.h>
+#include <pcl_penalty_icp/mapper/cut_map.h>
+#include <pcl_penalty_icp/mapper/local_map.h>
+#include <pcl_penalty_icp/mapper/mapper_config.h>
+#include <pcl_penalty_icp/mapper/prior.h>
+#include <pcl_penalty_icp/penalty_icp.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+/** \brief What happened to one scan. */
+struct ScanReport
+{
+  std::size_t index = 0;
+  double stamp = 0.0;
+  std::size_t points_in_scan = 0;    ///< after filtering, used for registration (voxel)
+  std::size_t points_inserted = 0;   ///< new map points from this scan
+  std::size_t points_in_cut_map = 0; ///< registration target size
+  std::size_t map_size = 0;          ///< map points after the update
+  int icp_iterations = 0;
+  std::size_t correspondences = 0;
+  double residual = 0.0; ///< m, RMS point-to-plane distance at the last iteration
+  std::size_t penalties = 0;
+  bool cut_map_rebuilt = false;
+  double time_predict_ms = 0.0;
+  double time_register_ms = 0.0; ///< includes the cut-map rebuild when there was one
+  double time_update_ms = 0.0;
+  bool fallback = false; ///< the pose is the prior's (registration failed or skipped)
+  bool skipped = false;  ///< the frame was ignored (out-of-order stamp); no pose added
+  std::string fallback_reason;
+  std::string translation_source; ///< of the prior
+  std::string rotation_source;
+};
+
+/** \brief The mapper. Not thread-safe; one scan at a time, stamps increasing. */
+class Mapper
+{
+public:
+  /** \throws std::invalid_argument when the config is invalid. */
+  Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics);
+  Mapper(const Mapper&) = delete;
+  Mapper&
+  operator=(const Mapper&) = delete;
+
+  /** \brief Predict -> register -> update for one frame.
+   *
+   * Documented fallbacks (never an exception for bad data):
+   *  - a stamp not after the previous one: the frame is skipped (report.skipped);
+   *  - fewer than min_scan_points after filtering (empty scan, all NaN): the pose is the
+   *    prior and nothing is inserted;
+   *  - no GNSS fix: no penalty, constant-velocity translation; no IMU: constant
+   *    velocity rotation;
+   *  - ICP not converged, too few correspondences, or a result farther from the prior
+   *    than fallback_max_translation / fallback_max_rotation_deg: the pose is the prior
+   *    and the scan is not inserted (the map is not corrupted).
+   * In Prior mode every scan is inserted at the prior pose. */
+  ScanReport
+  process(const io::Frame& frame);
+
+  const std::vector<io::StampedPose>&
+  trajectory() const
+  {
+    return trajectory_;
+  }
+  const std::vector<ScanReport>&
+  reports() const
+  {
+    return reports_;
+  }
+  /** \brief The map with normals (n1 of the local Gaussian), for pcl_viewer. */
+  pcl::PointCloud<pcl::PointNormal>::Ptr
+  mapCloud() const;
+  /** \brief The map points only. */
+  pcl::PointCloud<pcl::PointXYZ>::Ptr
+  mapPoints() const;
+  std::size_t
+  mapSize() const
+  {
+    return map_->size();
+  }
+  /** \brief Bytes allocated by the map. */
+  std::size_t
+  mapMemoryBytes() const
+  {
+    return map_->memoryBytes();
+  }
+  const LocalMap&
+  localMap() const
+  {
+    return *map_;
+  }
+  /** \brief The cut map used by the last registration. */
+  const CutMap&
+  cutMap() const
+  {
+    return *cut_;
+  }
+
+  /** \brief Magnetometer heading offset delta (rad), R_world_imu = Rz(delta) R_map_imu.
+   */
+  double
+  headingOffset() const
+  {
+    return prior_.heading().offset();
+  }
+  bool
+  headingOffsetKnown() const
+  {
+    return prior_.heading().known();
+  }
+  /** \brief Sets the offset before the first frame (e.g. from estimateHeadingOffset()
+   * on the whole streams). Without it the offset is estimated online and the raw
+   * magnetometer heading is used until heading_estimation_distance of track was seen. */
+  void
+  setHeadingOffset(double delta)
+  {
+    prior_.heading().setOffset(delta);
+  }
+
+  std::size_t
+  fallbacks() const
+  {
+    return fallbacks_;
+  }
+  std::size_t
+  skipped() const
+  {
+    return skipped_;
+  }
+  const MapperConfig&
+  config() const
+  {
+    return config_;
+  }
+
+private:
+  using Icp = PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
+  Penalties
+  penaltiesFor(const PriorEstimate& prior) const;
+  /** \brief Registers; returns the pose or sets report.fallback. */
+  Eigen::Isometry3d
+  registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
+               const PriorEstimate& prior,
+               ScanReport& report);
+
+  MapperConfig config_;
+  io::Extrinsics extrinsics_;
+  Prior prior_;
+  std::unique_ptr<LocalMap> map_;
+  std::unique_ptr<CutMap> cut_;
+  std::unique_ptr<Icp> icp_;
+  std::vector<io::StampedPose> trajectory_;
+  std::vector<ScanReport> reports_;
+  bool have_stamp_ = false;
+  double last_stamp_ = 0.0;
+  std::size_t fallbacks_ = 0;
+  std::size_t skipped_ = 0;
+};
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

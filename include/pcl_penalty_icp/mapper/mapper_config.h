@@ -1,0 +1,111 @@
+/**
+ * \file mapper_config.h
+ * \brief Configuration of the mapper (Babin et al., FSR 2019, section 3.3) with the
+ *        paper's defaults, the four configurations compared, and a YAML loader.
+ */
+#pragma once
+
+#include <pcl_penalty_icp/penalty.h>
+#include <pcl_penalty_icp/robust_kernel.h>
+#include <pcl_penalty_icp/transformation_estimation_point_to_gaussian.h>
+
+#include <string>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+/** \brief The configurations of the paper plus the GNSS-only penalty. */
+enum class MapperMode
+{
+  Prior,       ///< GNSS + IMU only, no ICP
+  Baseline,    ///< ICP, no penalty
+  PenaltyGnss, ///< ICP + one GNSS penalty point
+  Penalty      ///< ICP + GNSS + two attitude points (the paper's method)
+};
+
+/** \brief "prior", "baseline", "penalty-gnss", "penalty" (case-insensitive); throws
+ * std::invalid_argument naming the accepted names otherwise. */
+MapperMode
+parseMapperMode(const std::string& name);
+std::string
+toString(MapperMode mode);
+
+/** \brief Every parameter of the mapper. The defaults are the paper's where it gives
+ * one (epsilon 5 cm, r_max 100 m) and otherwise values that work on the simulated
+ * RS-16 forest. YAML keys are the member names. */
+struct MapperConfig
+{
+  MapperMode mode = MapperMode::Penalty;
+
+  // --- scan filtering (PCL filters) ---
+  double min_range = 1.5;  ///< m: drop returns closer (the platform itself)
+  double max_range = 100.0; ///< m: drop returns farther
+  double voxel_leaf = 0.4; ///< m: voxel grid of the scan used for registration
+
+  // --- map ---
+  double epsilon = 0.05;  ///< m: a scan point is inserted only if no map point is closer
+  double r_max = 100.0;   ///< m: cut map radius around the sensor (<= 0: whole map)
+  double target_leaf = 0.25; ///< m: one registration point (Gaussian) per voxel of this size
+  double tile_size = 25.0;   ///< m: tiles of the registration points (cut-map gathering)
+  /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
+  /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
+  double rebuild_distance = 2.0;
+  int rebuild_max_scans = 10;
+  int gaussian_k = 20;            ///< neighbours of a registration point's Gaussian
+  double gaussian_radius = 1.5;   ///< m: neighbours farther are ignored
+  int gaussian_min_neighbours = 6;
+
+  // --- ICP ---
+  int icp_max_iterations = 30;
+  double icp_max_correspondence_distance = 1.0; ///< m
+  double icp_translation_epsilon = 1e-3;        ///< m: convergence on the step
+  double icp_rotation_epsilon = 5e-4;           ///< rad: convergence on the step
+  CostMode cost_mode = CostMode::PointToPlane;  ///< eq. 7 (the paper's implementation)
+  double scale = 0.0; ///< s of eq. 7 (m^-2); 0: 1 / median l1 of the cut map
+  RobustKernel robust_kernel{RobustKernelType::Huber, 3.0};
+
+  // --- prior ---
+  /// m of GNSS track, moving forward, used to estimate the magnetometer heading offset.
+  double heading_estimation_distance = 20.0;
+  double moving_speed = 0.5;        ///< m/s: slower counts as standing still
+  double heading_track_segment = 2.0; ///< m of track per heading observation
+  /// Weight of one new track heading observation in the running offset (0: the offset
+  /// is never corrected after the initial estimate).
+  double heading_correction_gain = 0.1;
+  /// m: a GNSS fix with a horizontal sigma above this is not used for the translation
+  /// increment of the prior (constant velocity instead); it still gives a penalty.
+  double prior_gnss_max_sigma = 0.5;
+  /// A fix farther than this many sigmas (+1 m) from the constant-velocity prediction
+  /// is an outlier: no penalty, no increment.
+  double gnss_gate_sigmas = 5.0;
+
+  // --- penalties ---
+  AttitudePenaltyConfig attitude; ///< geometry and stddev of the attitude points
+  /// Multiplies the reported GNSS covariance (1: trust the receiver).
+  double gnss_covariance_scale = 1.0;
+
+  // --- fallback: the scan keeps the prior pose and is not inserted ---
+  std::size_t min_correspondences = 100; ///< absolute floor
+  double min_correspondence_ratio = 0.2; ///< of the filtered scan points
+  double fallback_max_translation = 3.0; ///< m away from the prior
+  double fallback_max_rotation_deg = 10.0; ///< away from the prior
+  std::size_t min_scan_points = 50; ///< filtered scans with fewer are not registered
+
+  /** \brief Throws std::invalid_argument naming the first bad field. */
+  void
+  validate() const;
+};
+
+/** \brief Reads a YAML mapping whose keys are MapperConfig member names (attitude.*
+ * nested under `attitude:`, the kernel as `robust_kernel: {type: huber, scale: 3}`),
+ * starting from the defaults. Unknown keys, bad values and unreadable files throw
+ * std::runtime_error naming the file and the key. */
+MapperConfig
+loadMapperConfigYaml(const std::string& path);
+
+/** \brief The configuration as YAML text (loadMapperConfigYaml reads it back). */
+std::string
+toYaml(const MapperConfig& config);
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

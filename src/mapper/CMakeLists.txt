@@ -1,0 +1,25 @@
+# pcl_penalty_icp::mapper — prior, map index, cut map, Mapper and runMapper.
+find_package(yaml-cpp REQUIRED)
+set(PPI_NEEDS_YAMLCPP ON CACHE INTERNAL "")
+
+add_library(pcl_penalty_icp_mapper
+  mapper_config.cpp
+  prior.cpp
+  scan_filter.cpp
+  local_map.cpp
+  cut_map.cpp
+  mapper.cpp
+  run_mapper.cpp
+)
+add_library(pcl_penalty_icp::mapper ALIAS pcl_penalty_icp_mapper)
+target_include_directories(pcl_penalty_icp_mapper PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pcl_penalty_icp_mapper
+  PUBLIC pcl_penalty_icp pcl_penalty_icp_io pcl_common pcl_search pcl_filters Eigen3::Eigen
+  PRIVATE yaml-cpp)
+target_compile_options(pcl_penalty_icp_mapper PRIVATE ${PPI_WARNINGS})
+set_target_properties(pcl_penalty_icp_mapper PROPERTIES EXPORT_NAME mapper)
+install(TARGETS pcl_penalty_icp_mapper EXPORT pcl_penalty_icpTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,42 @@
+#include <pcl_penalty_icp/mapper/cut_map.h>
+
+#include <algorithm>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+CutMap::CutMap(const MapperConfig& config) : config_(config)
+{
+  radius_ = config.r_max > 0.0
+                ? std::max(config.r_max - config.rebuild_distance, 0.5 * config.r_max)
+                : 0.0;
+}
+
+bool
+CutMap::update(LocalMap& map, const Eigen::Vector3d& sensor, bool force)
+{
+  ++scans_since_build_;
+  const bool moved = (sensor - centre_).norm() > config_.rebuild_distance;
+  const bool stale = scans_since_build_ >= config_.rebuild_max_scans;
+  if (valid_ && !force && !moved && !stale)
+    return false;
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  map.gatherTarget(sensor, radius_, *cloud, refs_);
+  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+  auto gaussians = pcl::make_shared<PointGaussians>();
+  if (!cloud->empty()) {
+    tree->setInputCloud(cloud);
+    map.updateGaussians(*cloud, *tree, refs_, *gaussians);
+  }
+  cloud_ = cloud;
+  tree_ = tree;
+  gaussians_ = gaussians;
+  centre_ = sensor;
+  valid_ = true;
+  scans_since_build_ = 0;
+  ++rebuilds_;
+  return true;
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

@@ -1,0 +1,230 @@
+#include <pcl_penalty_icp/mapper/mapper.h>
+#include <pcl_penalty_icp/mapper/scan_filter.h>
+
+#include <pcl/common/transforms.h>
+#include <pcl/console/print.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+namespace {
+
+double
+msSince(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+      .count();
+}
+
+MapperConfig
+validated(const MapperConfig& c)
+{
+  c.validate();
+  return c;
+}
+
+} // namespace
+
+Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
+: config_(validated(config))
+, extrinsics_(extrinsics)
+, prior_(config_, extrinsics)
+, map_(std::make_unique<LocalMap>(config_))
+, cut_(std::make_unique<CutMap>(config_))
+, icp_(std::make_unique<Icp>())
+{
+  icp_->setMaximumIterations(config_.icp_max_iterations);
+  icp_->setMaxCorrespondenceDistance(config_.icp_max_correspondence_distance);
+  icp_->setTransformationEpsilon(config_.icp_translation_epsilon
+                                 * config_.icp_translation_epsilon);
+  icp_->setTransformationRotationEpsilon(std::cos(config_.icp_rotation_epsilon));
+  icp_->setEuclideanFitnessEpsilon(-1.0);
+  icp_->setCostMode(config_.cost_mode);
+  icp_->setScale(config_.scale);
+  icp_->setRobustKernel(config_.robust_kernel);
+  icp_->setMinTargetPoints(config_.min_correspondences);
+  icp_->setGaussianEstimationParams(map_->gaussianParams());
+}
+
+Penalties
+Mapper::penaltiesFor(const PriorEstimate& prior) const
+{
+  Penalties out;
+  if (!prior.gnss || config_.mode == MapperMode::Baseline
+      || config_.mode == MapperMode::Prior)
+    return out;
+  try {
+    if (config_.mode == MapperMode::Penalty && prior.R_map_scan_imu)
+      return makeGnssAttitudePenalties(prior.gnss->position_enu,
+                                       prior.gnss->covariance,
+                                       extrinsics_.gnss_lever_arm_scan,
+                                       *prior.R_map_scan_imu,
+                                       config_.attitude);
+    out.push_back(makeGnssPenalty(prior.gnss->position_enu,
+                                  prior.gnss->covariance,
+                                  extrinsics_.gnss_lever_arm_scan));
+  }
+  catch (const std::invalid_argument& e) {
+    PCL_WARN("[pcl_penalty_icp::Mapper::process] GNSS fix at %.3f gives no penalty: %s\n",
+             prior.gnss->stamp,
+             e.what());
+    out.clear();
+  }
+  return out;
+}
+
+Eigen::Isometry3d
+Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
+                     const PriorEstimate& prior,
+                     ScanReport& report)
+{
+  const Eigen::Vector3d sensor = prior.T_map_scan.translation();
+  if (cut_->update(*map_, sensor)) {
+    report.cut_map_rebuilt = true;
+    icp_->setInputTarget(cut_->cloud());
+    icp_->setSearchMethodTarget(cut_->tree(), true);
+  }
+  icp_->setTargetGaussians(cut_->gaussians());
+  report.points_in_cut_map = cut_->size();
+  auto fail = [&](const std::string& why) {
+    report.fallback = true;
+    report.fallback_reason = why;
+    return prior.T_map_scan;
+  };
+  if (cut_->size() < config_.min_correspondences)
+    return fail("cut map has " + std::to_string(cut_->size()) + " points");
+
+  const Penalties penalties = penaltiesFor(prior);
+  report.penalties = penalties.size();
+  icp_->setPenalties(penalties);
+  icp_->setInputSource(scan);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  const int verbosity_was = static_cast<int>(pcl::console::getVerbosityLevel());
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); // failures are reported below
+  icp_->align(aligned, prior.T_map_scan.matrix().cast<float>());
+  pcl::console::setVerbosityLevel(static_cast<pcl::console::VERBOSITY_LEVEL>(verbosity_was));
+
+  const auto& trace = icp_->getTrace();
+  report.icp_iterations = static_cast<int>(trace.size());
+  if (!trace.empty()) {
+    report.correspondences = trace.back().correspondences;
+    const double s = icp_->getScale();
+    if (s > 0.0 && trace.back().point_cost >= 0.0)
+      report.residual = std::sqrt(trace.back().point_cost / s);
+  }
+  const std::size_t need = std::max<std::size_t>(
+      config_.min_correspondences,
+      static_cast<std::size_t>(config_.min_correspondence_ratio * scan->size()));
+  if (report.correspondences < need) {
+    std::ostringstream os;
+    os << "too few correspondences (" << report.correspondences << " < " << need << ")";
+    return fail(os.str());
+  }
+  Eigen::Isometry3d T(icp_->getFinalTransformation().cast<double>());
+  if (!T.matrix().allFinite())
+    return fail("ICP result not finite");
+  const Eigen::Isometry3d d = prior.T_map_scan.inverse() * T;
+  const double dt = d.translation().norm();
+  const double dr = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
+  if (dt > config_.fallback_max_translation || dr > config_.fallback_max_rotation_deg) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "diverged from the prior (" << dt << " m, " << dr << " deg)";
+    return fail(os.str());
+  }
+  // Not converged within the iteration budget is accepted when the last step is small.
+  if (!icp_->hasConverged() && !trace.empty()
+      && (trace.back().step_translation > 10.0 * config_.icp_translation_epsilon
+          || trace.back().step_rotation > 10.0 * config_.icp_rotation_epsilon))
+    return fail("ICP did not converge");
+  T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return T;
+}
+
+ScanReport
+Mapper::process(const io::Frame& frame)
+{
+  ScanReport report;
+  report.index = frame.index;
+  report.stamp = frame.stamp;
+  if (!std::isfinite(frame.stamp) || (have_stamp_ && !(frame.stamp > last_stamp_))) {
+    report.skipped = true;
+    report.fallback_reason = "stamp " + std::to_string(frame.stamp)
+                             + " is not after the previous scan's; frame skipped";
+    PCL_WARN("[pcl_penalty_icp::Mapper::process] frame %zu: %s\n",
+             frame.index,
+             report.fallback_reason.c_str());
+    ++skipped_;
+    report.map_size = map_->size();
+    reports_.push_back(report);
+    return report;
+  }
+
+  // 1. predict
+  auto t0 = std::chrono::steady_clock::now();
+  const FilteredScan scan = filterScan(frame.scan, config_);
+  report.points_in_scan = scan.voxel->size();
+  const PriorEstimate prior = prior_.predict(frame);
+  report.translation_source = prior.translation_source;
+  report.rotation_source = prior.rotation_source;
+  report.time_predict_ms = msSince(t0);
+
+  // 2. register
+  t0 = std::chrono::steady_clock::now();
+  Eigen::Isometry3d T = prior.T_map_scan;
+  bool insert = true;
+  if (scan.voxel->size() < config_.min_scan_points) {
+    report.fallback = true;
+    report.fallback_reason = "scan has " + std::to_string(scan.voxel->size())
+                             + " usable points (" + std::to_string(scan.raw_points)
+                             + " raw, " + std::to_string(scan.non_finite)
+                             + " non-finite)";
+    insert = false;
+  }
+  else if (config_.mode != MapperMode::Prior && map_->size() > 0) {
+    T = registerScan(scan.voxel, prior, report);
+    insert = !report.fallback;
+  }
+  report.time_register_ms = msSince(t0);
+  if (report.fallback) {
+    ++fallbacks_;
+    PCL_DEBUG("[pcl_penalty_icp::Mapper::process] scan %zu falls back to the prior: %s\n",
+              frame.index,
+              report.fallback_reason.c_str());
+  }
+
+  // 3. update
+  t0 = std::chrono::steady_clock::now();
+  prior_.update(frame, prior, T);
+  trajectory_.push_back({frame.stamp, T});
+  if (insert) {
+    pcl::PointCloud<pcl::PointXYZ> in_map;
+    pcl::transformPointCloud(*scan.full, in_map, T.matrix().cast<float>());
+    report.points_inserted = map_->insert(in_map);
+  }
+  report.map_size = map_->size();
+  report.time_update_ms = msSince(t0);
+  have_stamp_ = true;
+  last_stamp_ = frame.stamp;
+  reports_.push_back(report);
+  return report;
+}
+
+pcl::PointCloud<pcl::PointNormal>::Ptr
+Mapper::mapCloud() const
+{
+  return map_->pointsWithNormals();
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+Mapper::mapPoints() const
+{
+  return map_->points();
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

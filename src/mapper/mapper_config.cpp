@@ -1,0 +1,325 @@
+#include <pcl_penalty_icp/mapper/mapper_config.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+namespace {
+
+std::string
+lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) {
+    return static_cast<char>(std::tolower(c));
+  });
+  return s;
+}
+
+CostMode
+parseCostMode(const std::string& name)
+{
+  const std::string n = lower(name);
+  if (n == "point-to-plane" || n == "point_to_plane")
+    return CostMode::PointToPlane;
+  if (n == "point-to-gaussian" || n == "point_to_gaussian")
+    return CostMode::PointToGaussian;
+  if (n == "gaussian-to-gaussian" || n == "gaussian_to_gaussian")
+    return CostMode::GaussianToGaussian;
+  throw std::invalid_argument("unknown cost mode '" + name
+                              + "' (point-to-plane, point-to-gaussian, "
+                                "gaussian-to-gaussian)");
+}
+
+std::string
+costModeName(CostMode mode)
+{
+  switch (mode) {
+  case CostMode::PointToPlane:
+    return "point-to-plane";
+  case CostMode::PointToGaussian:
+    return "point-to-gaussian";
+  case CostMode::GaussianToGaussian:
+    return "gaussian-to-gaussian";
+  }
+  return "point-to-plane";
+}
+
+} // namespace
+
+MapperMode
+parseMapperMode(const std::string& name)
+{
+  const std::string n = lower(name);
+  if (n == "prior")
+    return MapperMode::Prior;
+  if (n == "baseline")
+    return MapperMode::Baseline;
+  if (n == "penalty-gnss" || n == "penalty_gnss")
+    return MapperMode::PenaltyGnss;
+  if (n == "penalty")
+    return MapperMode::Penalty;
+  throw std::invalid_argument("unknown mapper mode '" + name
+                              + "' (prior, baseline, penalty-gnss, penalty)");
+}
+
+std::string
+toString(MapperMode mode)
+{
+  switch (mode) {
+  case MapperMode::Prior:
+    return "prior";
+  case MapperMode::Baseline:
+    return "baseline";
+  case MapperMode::PenaltyGnss:
+    return "penalty-gnss";
+  case MapperMode::Penalty:
+    return "penalty";
+  }
+  return "penalty";
+}
+
+void
+MapperConfig::validate() const
+{
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("MapperConfig: " + what);
+  };
+  auto positive = [&](double v, const char* name) {
+    if (!(std::isfinite(v) && v > 0.0))
+      bad(std::string(name) + " must be > 0");
+  };
+  positive(max_range, "max_range");
+  if (!(min_range >= 0.0 && min_range < max_range))
+    bad("min_range must be in [0, max_range)");
+  positive(voxel_leaf, "voxel_leaf");
+  positive(epsilon, "epsilon");
+  if (!std::isfinite(r_max))
+    bad("r_max must be finite (<= 0 for no cut)");
+  positive(target_leaf, "target_leaf");
+  if (!(tile_size >= 2.0 * target_leaf))
+    bad("tile_size must be >= 2 target_leaf");
+  if (!(rebuild_distance >= 0.0))
+    bad("rebuild_distance must be >= 0");
+  if (rebuild_max_scans < 1)
+    bad("rebuild_max_scans must be >= 1");
+  if (gaussian_k < 3)
+    bad("gaussian_k must be >= 3");
+  if (gaussian_min_neighbours < 3 || gaussian_min_neighbours > gaussian_k)
+    bad("gaussian_min_neighbours must be in [3, gaussian_k]");
+  positive(gaussian_radius, "gaussian_radius");
+  if (icp_max_iterations < 1)
+    bad("icp_max_iterations must be >= 1");
+  positive(icp_max_correspondence_distance, "icp_max_correspondence_distance");
+  positive(icp_translation_epsilon, "icp_translation_epsilon");
+  positive(icp_rotation_epsilon, "icp_rotation_epsilon");
+  if (!(scale >= 0.0))
+    bad("scale must be >= 0");
+  positive(robust_kernel.scale, "robust_kernel.scale");
+  positive(heading_estimation_distance, "heading_estimation_distance");
+  positive(moving_speed, "moving_speed");
+  positive(heading_track_segment, "heading_track_segment");
+  if (!(heading_correction_gain >= 0.0 && heading_correction_gain <= 1.0))
+    bad("heading_correction_gain must be in [0, 1]");
+  positive(prior_gnss_max_sigma, "prior_gnss_max_sigma");
+  positive(gnss_gate_sigmas, "gnss_gate_sigmas");
+  positive(attitude.gravity_arm, "attitude.gravity_arm");
+  positive(attitude.heading_arm, "attitude.heading_arm");
+  positive(attitude.roll_pitch_stddev, "attitude.roll_pitch_stddev");
+  positive(attitude.heading_stddev, "attitude.heading_stddev");
+  positive(gnss_covariance_scale, "gnss_covariance_scale");
+  if (!(min_correspondence_ratio >= 0.0 && min_correspondence_ratio <= 1.0))
+    bad("min_correspondence_ratio must be in [0, 1]");
+  positive(fallback_max_translation, "fallback_max_translation");
+  positive(fallback_max_rotation_deg, "fallback_max_rotation_deg");
+}
+
+namespace {
+
+/// One YAML key: how to read it into the config and how to print it.
+struct Field
+{
+  std::function<void(MapperConfig&, const YAML::Node&)> read;
+  std::function<std::string(const MapperConfig&)> write;
+};
+
+template <typename T>
+Field
+field(T MapperConfig::*member)
+{
+  return {[member](MapperConfig& c, const YAML::Node& n) { c.*member = n.as<T>(); },
+          [member](const MapperConfig& c) {
+            std::ostringstream os;
+            os.precision(17);
+            os << c.*member;
+            return os.str();
+          }};
+}
+
+template <typename T>
+Field
+attitudeField(T AttitudePenaltyConfig::*member)
+{
+  return {[member](MapperConfig& c, const YAML::Node& n) {
+            c.attitude.*member = n.as<T>();
+          },
+          [member](const MapperConfig& c) {
+            std::ostringstream os;
+            os.precision(17);
+            os << c.attitude.*member;
+            return os.str();
+          }};
+}
+
+const std::map<std::string, Field>&
+fields()
+{
+  static const std::map<std::string, Field> f = [] {
+    std::map<std::string, Field> m;
+    m["mode"] = {[](MapperConfig& c, const YAML::Node& n) {
+                   c.mode = parseMapperMode(n.as<std::string>());
+                 },
+                 [](const MapperConfig& c) { return toString(c.mode); }};
+    m["cost_mode"] = {[](MapperConfig& c, const YAML::Node& n) {
+                        c.cost_mode = parseCostMode(n.as<std::string>());
+                      },
+                      [](const MapperConfig& c) { return costModeName(c.cost_mode); }};
+    m["min_range"] = field(&MapperConfig::min_range);
+    m["max_range"] = field(&MapperConfig::max_range);
+    m["voxel_leaf"] = field(&MapperConfig::voxel_leaf);
+    m["epsilon"] = field(&MapperConfig::epsilon);
+    m["r_max"] = field(&MapperConfig::r_max);
+    m["target_leaf"] = field(&MapperConfig::target_leaf);
+    m["tile_size"] = field(&MapperConfig::tile_size);
+    m["rebuild_distance"] = field(&MapperConfig::rebuild_distance);
+    m["rebuild_max_scans"] = field(&MapperConfig::rebuild_max_scans);
+    m["gaussian_k"] = field(&MapperConfig::gaussian_k);
+    m["gaussian_radius"] = field(&MapperConfig::gaussian_radius);
+    m["gaussian_min_neighbours"] = field(&MapperConfig::gaussian_min_neighbours);
+    m["icp_max_iterations"] = field(&MapperConfig::icp_max_iterations);
+    m["icp_max_correspondence_distance"]
+        = field(&MapperConfig::icp_max_correspondence_distance);
+    m["icp_translation_epsilon"] = field(&MapperConfig::icp_translation_epsilon);
+    m["icp_rotation_epsilon"] = field(&MapperConfig::icp_rotation_epsilon);
+    m["scale"] = field(&MapperConfig::scale);
+    m["heading_estimation_distance"] = field(&MapperConfig::heading_estimation_distance);
+    m["moving_speed"] = field(&MapperConfig::moving_speed);
+    m["heading_track_segment"] = field(&MapperConfig::heading_track_segment);
+    m["heading_correction_gain"] = field(&MapperConfig::heading_correction_gain);
+    m["prior_gnss_max_sigma"] = field(&MapperConfig::prior_gnss_max_sigma);
+    m["gnss_gate_sigmas"] = field(&MapperConfig::gnss_gate_sigmas);
+    m["gnss_covariance_scale"] = field(&MapperConfig::gnss_covariance_scale);
+    m["min_correspondences"] = field(&MapperConfig::min_correspondences);
+    m["min_correspondence_ratio"] = field(&MapperConfig::min_correspondence_ratio);
+    m["fallback_max_translation"] = field(&MapperConfig::fallback_max_translation);
+    m["fallback_max_rotation_deg"] = field(&MapperConfig::fallback_max_rotation_deg);
+    m["min_scan_points"] = field(&MapperConfig::min_scan_points);
+    m["attitude.gravity_arm"] = attitudeField(&AttitudePenaltyConfig::gravity_arm);
+    m["attitude.heading_arm"] = attitudeField(&AttitudePenaltyConfig::heading_arm);
+    m["attitude.roll_pitch_stddev"]
+        = attitudeField(&AttitudePenaltyConfig::roll_pitch_stddev);
+    m["attitude.heading_stddev"] = attitudeField(&AttitudePenaltyConfig::heading_stddev);
+    m["robust_kernel.type"] = {[](MapperConfig& c, const YAML::Node& n) {
+                                 c.robust_kernel.type
+                                     = parseRobustKernelType(n.as<std::string>());
+                               },
+                               [](const MapperConfig& c) {
+                                 return toString(c.robust_kernel.type);
+                               }};
+    m["robust_kernel.scale"] = {[](MapperConfig& c, const YAML::Node& n) {
+                                  c.robust_kernel.scale = n.as<double>();
+                                },
+                                [](const MapperConfig& c) {
+                                  std::ostringstream os;
+                                  os << c.robust_kernel.scale;
+                                  return os.str();
+                                }};
+    return m;
+  }();
+  return f;
+}
+
+void
+readMapping(const YAML::Node& node,
+            const std::string& prefix,
+            const std::string& path,
+            MapperConfig& config)
+{
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap()) {
+      if (key != "attitude" && key != "robust_kernel")
+        throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
+      readMapping(kv.second, key + ".", path, config);
+      continue;
+    }
+    const auto it = fields().find(key);
+    if (it == fields().end())
+      throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
+    try {
+      it->second.read(config, kv.second);
+    }
+    catch (const std::exception& e) {
+      throw std::runtime_error(path + ": bad value for '" + key + "': " + e.what());
+    }
+  }
+}
+
+} // namespace
+
+MapperConfig
+loadMapperConfigYaml(const std::string& path)
+{
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  }
+  catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read mapper config: " + e.what());
+  }
+  MapperConfig config;
+  if (root.IsNull())
+    return config;
+  if (!root.IsMap())
+    throw std::runtime_error(path + ": mapper config must be a YAML mapping");
+  readMapping(root, "", path, config);
+  try {
+    config.validate();
+  }
+  catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return config;
+}
+
+std::string
+toYaml(const MapperConfig& config)
+{
+  std::ostringstream os;
+  std::string section;
+  for (const auto& [key, f] : fields()) {
+    const auto dot = key.find('.');
+    if (dot == std::string::npos) {
+      os << key << ": " << f.write(config) << "\n";
+      continue;
+    }
+    const std::string head = key.substr(0, dot);
+    if (head != section) {
+      os << head << ":\n";
+      section = head;
+    }
+    os << "  " << key.substr(dot + 1) << ": " << f.write(config) << "\n";
+  }
+  return os.str();
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

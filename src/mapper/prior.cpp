@@ -1,0 +1,276 @@
+#include <pcl_penalty_icp/mapper/prior.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+namespace {
+
+double
+horizontalSigma(const io::GnssFix& fix)
+{
+  return std::sqrt(std::max(0.0, 0.5 * (fix.covariance(0, 0) + fix.covariance(1, 1))));
+}
+
+bool
+usable(const io::GnssFix& fix)
+{
+  return fix.status != io::GnssStatus::NoFix && fix.position_enu.allFinite()
+         && fix.covariance.allFinite() && fix.covariance.diagonal().minCoeff() > 0.0;
+}
+
+/// T scaled to a fraction r of itself (translation and rotation angle).
+Eigen::Isometry3d
+scaleMotion(const Eigen::Isometry3d& T, double r)
+{
+  Eigen::AngleAxisd aa(T.linear());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(aa.angle() * r, aa.axis()).toRotationMatrix();
+  out.translation() = T.translation() * r;
+  return out;
+}
+
+Eigen::Quaterniond
+slerpImu(const std::vector<io::ImuSample>& imu, double t, bool& ok)
+{
+  ok = false;
+  if (imu.empty() || t < imu.front().stamp || t > imu.back().stamp)
+    return Eigen::Quaterniond::Identity();
+  auto it = std::lower_bound(imu.begin(), imu.end(), t, [](const io::ImuSample& s, double v) {
+    return s.stamp < v;
+  });
+  ok = true;
+  if (it == imu.begin())
+    return it->orientation;
+  const auto& b = *it;
+  const auto& a = *(it - 1);
+  const double span = b.stamp - a.stamp;
+  const double u = span > 0.0 ? (t - a.stamp) / span : 0.0;
+  return a.orientation.slerp(u, b.orientation);
+}
+
+} // namespace
+
+double
+wrapAngle(double a)
+{
+  a = std::fmod(a + M_PI, 2.0 * M_PI);
+  if (a <= 0.0)
+    a += 2.0 * M_PI;
+  return a - M_PI;
+}
+
+double
+imuYaw(const Eigen::Quaterniond& R_world_imu)
+{
+  const Eigen::Vector3d f = R_world_imu * Eigen::Vector3d::UnitX();
+  return std::atan2(f.y(), f.x());
+}
+
+HeadingOffsetEstimator::HeadingOffsetEstimator(const MapperConfig& config)
+: config_(config)
+{}
+
+void
+HeadingOffsetEstimator::setOffset(double delta)
+{
+  offset_ = wrapAngle(delta);
+  known_ = true;
+}
+
+bool
+HeadingOffsetEstimator::add(const io::GnssFix& fix, const Eigen::Quaterniond& R_world_imu)
+{
+  if (!(fix.stamp > last_stamp_))
+    return false;
+  last_stamp_ = fix.stamp;
+  const double sigma = horizontalSigma(fix);
+  if (!usable(fix) || sigma > 0.5 || !R_world_imu.coeffs().allFinite()) {
+    anchor_.reset(); // a bad fix breaks the stretch
+    return false;
+  }
+  const double yaw = imuYaw(R_world_imu);
+  if (!anchor_ || fix.stamp - anchor_->stamp > 2.0) {
+    anchor_ = fix;
+    anchor_yaw_ = yaw;
+    return false;
+  }
+  const Eigen::Vector2d d = (fix.position_enu - anchor_->position_enu).head<2>();
+  const double dist = d.norm();
+  const double dt = fix.stamp - anchor_->stamp;
+  const double need = std::max(config_.heading_track_segment,
+                               20.0 * std::max(sigma, horizontalSigma(*anchor_)));
+  if (dt > 0.0 && dist / dt < config_.moving_speed) {
+    // Standing still or creeping: the track says nothing about the heading.
+    anchor_ = fix;
+    anchor_yaw_ = yaw;
+    return false;
+  }
+  if (dist < need)
+    return false;
+  const double track = std::atan2(d.y(), d.x());
+  // IMU yaw over the stretch: circular mean of its two ends.
+  const double imu_mid = std::atan2(std::sin(yaw) + std::sin(anchor_yaw_),
+                                    std::cos(yaw) + std::cos(anchor_yaw_));
+  const double obs = wrapAngle(imu_mid - track);
+  anchor_ = fix;
+  anchor_yaw_ = yaw;
+  if (known_ && std::abs(wrapAngle(obs - offset_)) > M_PI / 3.0)
+    return false; // reversing, or a turn too sharp for the stretch
+  ++observations_;
+  if (!known_) {
+    sum_sin_ += dist * std::sin(obs);
+    sum_cos_ += dist * std::cos(obs);
+    distance_used_ += dist;
+    if (distance_used_ >= config_.heading_estimation_distance) {
+      offset_ = std::atan2(sum_sin_, sum_cos_);
+      known_ = true;
+    }
+    return true;
+  }
+  distance_used_ += dist;
+  offset_ = wrapAngle(offset_ + config_.heading_correction_gain * wrapAngle(obs - offset_));
+  return true;
+}
+
+std::optional<double>
+estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
+                      const std::vector<io::ImuSample>& imu,
+                      const MapperConfig& config,
+                      bool keep_correcting)
+{
+  HeadingOffsetEstimator est(config);
+  for (const auto& fix : gnss) {
+    bool ok = false;
+    const Eigen::Quaterniond q = slerpImu(imu, fix.stamp, ok);
+    if (!ok)
+      continue;
+    est.add(fix, q);
+    if (est.known() && !keep_correcting)
+      break;
+  }
+  if (!est.known())
+    return std::nullopt;
+  return est.offset();
+}
+
+Prior::Prior(const MapperConfig& config, const io::Extrinsics& extrinsics)
+: config_(config)
+, extrinsics_(extrinsics)
+, R_imu_scan_(Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
+, heading_(config)
+{}
+
+Eigen::Quaterniond
+Prior::mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const
+{
+  const Eigen::Quaterniond R_map_world(
+      Eigen::AngleAxisd(-heading_.offset(), Eigen::Vector3d::UnitZ()));
+  return (R_map_world * R_world_imu * R_imu_scan_).normalized();
+}
+
+bool
+Prior::goodForIncrement(const io::GnssFix& fix) const
+{
+  return horizontalSigma(fix) <= config_.prior_gnss_max_sigma;
+}
+
+PriorEstimate
+Prior::predict(const io::Frame& frame)
+{
+  PriorEstimate est;
+  const bool have_imu = frame.imu && frame.imu->orientation.coeffs().allFinite()
+                        && std::abs(frame.imu->orientation.norm() - 1.0) < 1e-2;
+  if (frame.gnss && have_imu)
+    heading_.add(*frame.gnss, frame.imu->orientation.normalized());
+  if (have_imu)
+    est.R_map_scan_imu = mapScanFromImu(frame.imu->orientation.normalized());
+
+  // Constant-velocity prediction (also the gate of the GNSS fix).
+  Eigen::Isometry3d cv = last_pose_;
+  const double dt = frames_ > 0 ? frame.stamp - last_stamp_ : 0.0;
+  if (frames_ > 1 && last_dt_ > 0.0 && dt > 0.0)
+    cv = last_pose_ * scaleMotion(last_delta_, std::min(dt / last_dt_, 5.0));
+
+  // Rotation.
+  Eigen::Matrix3d R = cv.linear();
+  est.rotation_source = frames_ > 1 ? "constant-velocity" : "none";
+  if (est.R_map_scan_imu) {
+    if (config_.mode == MapperMode::Prior || frames_ == 0 || !last_imu_) {
+      R = est.R_map_scan_imu->toRotationMatrix();
+      est.rotation_source = "imu";
+    }
+    else {
+      const Eigen::Quaterniond prev = mapScanFromImu(*last_imu_);
+      R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix() * last_pose_.linear();
+      est.rotation_source = "imu-increment";
+    }
+  }
+
+  // The fix: usable and consistent with the constant-velocity prediction.
+  std::optional<io::GnssFix> fix;
+  if (frame.gnss && usable(*frame.gnss)) {
+    io::GnssFix f = *frame.gnss;
+    f.covariance *= config_.gnss_covariance_scale;
+    const Eigen::Vector3d predicted = cv * extrinsics_.gnss_lever_arm_scan;
+    const double sigma = std::sqrt(f.covariance.trace());
+    const double age = std::max(0.0, frame.stamp - last_accepted_fix_stamp_);
+    const double gate = config_.gnss_gate_sigmas * sigma + 1.0 + 0.5 * std::min(age, 60.0);
+    if (frames_ < 2 || (f.position_enu - predicted).norm() <= gate) {
+      fix = f;
+      est.gnss = f;
+    }
+    else
+      est.gnss_rejected = true;
+  }
+
+  // Translation.
+  const Eigen::Vector3d lever = extrinsics_.gnss_lever_arm_scan;
+  Eigen::Vector3d t = cv.translation();
+  est.translation_source = frames_ > 1 ? "constant-velocity" : "none";
+  if (fix && (config_.mode == MapperMode::Prior || frames_ == 0)) {
+    t = fix->position_enu - R * lever;
+    est.translation_source = "gnss";
+  }
+  else if (fix && anchor_fix_ && goodForIncrement(*fix)
+           && fix->stamp - anchor_fix_->stamp <= 1.0 + 1e-9) {
+    const Eigen::Matrix3d R_anchor = anchor_pose_.linear();
+    t = anchor_pose_.translation() + (fix->position_enu - R * lever)
+        - (anchor_fix_->position_enu - R_anchor * lever);
+    est.translation_source = "gnss-increment";
+  }
+  est.T_map_scan.linear() = R;
+  est.T_map_scan.translation() = t;
+  return est;
+}
+
+void
+Prior::update(const io::Frame& frame, const PriorEstimate& prior, const Eigen::Isometry3d& T)
+{
+  if (frames_ > 0) {
+    const double dt = frame.stamp - last_stamp_;
+    if (dt > 0.0) {
+      last_delta_ = last_pose_.inverse() * T;
+      last_dt_ = dt;
+    }
+  }
+  last_pose_ = T;
+  last_stamp_ = frame.stamp;
+  if (frame.imu && prior.R_map_scan_imu)
+    last_imu_ = frame.imu->orientation.normalized();
+  else
+    last_imu_.reset();
+  if (prior.gnss) {
+    last_accepted_fix_stamp_ = frame.stamp;
+    if (goodForIncrement(*prior.gnss)) {
+      anchor_fix_ = prior.gnss;
+      anchor_pose_ = T;
+    }
+  }
+  ++frames_;
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp
