@@ -108,6 +108,25 @@ perturb(const Eigen::Matrix4f& T, double yaw_deg, const Eigen::Vector3f& t)
   return D.matrix() * T;
 }
 
+// Configures any pcl::Registration the same way and aligns once.
+template <typename Reg, typename CloudPtr>
+std::pair<Eigen::Matrix4f, bool>
+alignWith(Reg& reg,
+          const CloudPtr& src,
+          const CloudPtr& tgt,
+          double max_dist,
+          const Eigen::Matrix4f& guess)
+{
+  reg.setMaxCorrespondenceDistance(max_dist);
+  reg.setMaximumIterations(50);
+  reg.setTransformationEpsilon(1e-8);
+  reg.setInputSource(src);
+  reg.setInputTarget(tgt);
+  typename Reg::PointCloudSource out;
+  reg.align(out, guess);
+  return {reg.getFinalTransformation(), reg.hasConverged()};
+}
+
 void
 runPair(const std::string& name,
         const pcl::PointCloud<PXYZ>::Ptr& src,
@@ -118,8 +137,8 @@ runPair(const std::string& name,
         int repeats,
         std::vector<Result>& out)
 {
-  const int iters = 50;
   using pcl_penalty_icp::CostMode;
+  const std::size_t first = out.size();
   for (auto [mode, label] :
        {std::pair{CostMode::PointToPlane, "penalty_icp plane"},
         std::pair{CostMode::PointToGaussian, "penalty_icp gaussian"},
@@ -127,53 +146,24 @@ runPair(const std::string& name,
     out.push_back(measure(name, label, repeats, T_ref, [&, mode = mode] {
       pcl_penalty_icp::PenaltyIterativeClosestPoint<PXYZ, PXYZ> icp;
       icp.setCostMode(mode);
-      icp.setMaxCorrespondenceDistance(max_dist);
-      icp.setMaximumIterations(iters);
-      icp.setTransformationEpsilon(1e-8);
-      icp.setInputSource(src);
-      icp.setInputTarget(tgt);
-      pcl::PointCloud<PXYZ> o;
-      icp.align(o, guess);
-      return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
+      return alignWith(icp, src, tgt, max_dist, guess);
     }));
   }
   out.push_back(measure(name, "pcl::IterativeClosestPoint", repeats, T_ref, [&] {
     pcl::IterativeClosestPoint<PXYZ, PXYZ> icp;
-    icp.setMaxCorrespondenceDistance(max_dist);
-    icp.setMaximumIterations(iters);
-    icp.setTransformationEpsilon(1e-8);
-    icp.setInputSource(src);
-    icp.setInputTarget(tgt);
-    pcl::PointCloud<PXYZ> o;
-    icp.align(o, guess);
-    return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
+    return alignWith(icp, src, tgt, max_dist, guess);
   }));
   out.push_back(
       measure(name, "pcl::IterativeClosestPointWithNormals", repeats, T_ref, [&] {
-        auto s = withNormals(src), t = withNormals(tgt);
-        pcl::IterativeClosestPointWithNormals<PN, PN> icp;
-        icp.setMaxCorrespondenceDistance(max_dist);
-        icp.setMaximumIterations(iters);
-        icp.setTransformationEpsilon(1e-8);
-        icp.setInputSource(s);
-        icp.setInputTarget(t);
-        pcl::PointCloud<PN> o;
-        icp.align(o, guess);
-        return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
+        pcl::IterativeClosestPointWithNormals<PN, PN> icp; // normal estimation is timed
+        return alignWith(icp, withNormals(src), withNormals(tgt), max_dist, guess);
       }));
   out.push_back(
       measure(name, "pcl::GeneralizedIterativeClosestPoint", repeats, T_ref, [&] {
         pcl::GeneralizedIterativeClosestPoint<PXYZ, PXYZ> icp;
-        icp.setMaxCorrespondenceDistance(max_dist);
-        icp.setMaximumIterations(iters);
-        icp.setTransformationEpsilon(1e-8);
-        icp.setInputSource(src);
-        icp.setInputTarget(tgt);
-        pcl::PointCloud<PXYZ> o;
-        icp.align(o, guess);
-        return std::pair{icp.getFinalTransformation(), icp.hasConverged()};
+        return alignWith(icp, src, tgt, max_dist, guess);
       }));
-  for (std::size_t i = out.size() - 6; i < out.size(); ++i) {
+  for (std::size_t i = first; i < out.size(); ++i) {
     out[i].src_points = src->size();
     out[i].tgt_points = tgt->size();
   }

@@ -201,6 +201,17 @@ protected:
     int tgt;
   };
 
+  /** \brief Pairs (src_of(i), tgt_of(i)) for i < n_src; PCL_ERROR and false when
+   * the two counts differ. */
+  template <typename SrcIndex, typename TgtIndex>
+  static bool makePairs(std::size_t n_src,
+                        std::size_t n_tgt,
+                        SrcIndex src_of,
+                        TgtIndex tgt_of,
+                        std::vector<Pair>& pairs);
+  /** \brief Pairs of the valid correspondences. */
+  static std::vector<Pair> makePairs(const pcl::Correspondences& correspondences);
+
   /** \brief Builds the normalised normal equations for the given pairs. */
   NormalEquations accumulate(const PointCloudSource& src,
                              const PointCloudTarget& tgt,

@@ -186,25 +186,57 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::estim
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
+template <typename SrcIndex, typename TgtIndex>
+bool
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::makePairs(
+    std::size_t n_src,
+    std::size_t n_tgt,
+    SrcIndex src_of,
+    TgtIndex tgt_of,
+    std::vector<Pair>& pairs)
+{
+  if (n_src != n_tgt) {
+    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
+              "estimateRigidTransformation] %zu source entries but %zu target "
+              "entries!\n",
+              n_src,
+              n_tgt);
+    return false;
+  }
+  pairs.resize(n_src);
+  for (std::size_t i = 0; i < n_src; ++i)
+    pairs[i] = {static_cast<int>(src_of(i)), static_cast<int>(tgt_of(i))};
+  return true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+std::vector<typename TransformationEstimationPointToGaussian<PointSource,
+                                                             PointTarget,
+                                                             Scalar>::Pair>
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::makePairs(
+    const pcl::Correspondences& correspondences)
+{
+  std::vector<Pair> pairs;
+  pairs.reserve(correspondences.size());
+  for (const auto& c : correspondences)
+    if (c.index_query >= 0 && c.index_match >= 0)
+      pairs.push_back(
+          {static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
+  return pairs;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
 void
 TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
     estimateRigidTransformation(const PointCloudSource& cloud_src,
                                 const PointCloudTarget& cloud_tgt,
                                 Matrix4& transformation_matrix) const
 {
-  if (cloud_src.size() != cloud_tgt.size()) {
-    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
-              "estimateRigidTransformation] Number of points in source (%zu) differs "
-              "from target (%zu)!\n",
-              cloud_src.size(),
-              cloud_tgt.size());
-    transformation_matrix.setIdentity();
-    return;
-  }
-  std::vector<Pair> pairs(cloud_src.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i)
-    pairs[i] = {static_cast<int>(i), static_cast<int>(i)};
-  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+  std::vector<Pair> pairs;
+  const auto same = [](std::size_t i) { return i; };
+  transformation_matrix.setIdentity();
+  if (makePairs(cloud_src.size(), cloud_tgt.size(), same, same, pairs))
+    estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -215,19 +247,12 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const PointCloudTarget& cloud_tgt,
                                 Matrix4& transformation_matrix) const
 {
-  if (indices_src.size() != cloud_tgt.size()) {
-    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
-              "estimateRigidTransformation] Number of source indices (%zu) differs "
-              "from target points (%zu)!\n",
-              indices_src.size(),
-              cloud_tgt.size());
-    transformation_matrix.setIdentity();
-    return;
-  }
-  std::vector<Pair> pairs(indices_src.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i)
-    pairs[i] = {static_cast<int>(indices_src[i]), static_cast<int>(i)};
-  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+  std::vector<Pair> pairs;
+  const auto src = [&](std::size_t i) { return indices_src[i]; };
+  const auto same = [](std::size_t i) { return i; };
+  transformation_matrix.setIdentity();
+  if (makePairs(indices_src.size(), cloud_tgt.size(), src, same, pairs))
+    estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -239,19 +264,12 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const pcl::Indices& indices_tgt,
                                 Matrix4& transformation_matrix) const
 {
-  if (indices_src.size() != indices_tgt.size()) {
-    PCL_ERROR("[pcl_penalty_icp::TransformationEstimationPointToGaussian::"
-              "estimateRigidTransformation] Number of source indices (%zu) differs "
-              "from target indices (%zu)!\n",
-              indices_src.size(),
-              indices_tgt.size());
-    transformation_matrix.setIdentity();
-    return;
-  }
-  std::vector<Pair> pairs(indices_src.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i)
-    pairs[i] = {static_cast<int>(indices_src[i]), static_cast<int>(indices_tgt[i])};
-  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+  std::vector<Pair> pairs;
+  const auto src = [&](std::size_t i) { return indices_src[i]; };
+  const auto tgt = [&](std::size_t i) { return indices_tgt[i]; };
+  transformation_matrix.setIdentity();
+  if (makePairs(indices_src.size(), indices_tgt.size(), src, tgt, pairs))
+    estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -262,13 +280,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const pcl::Correspondences& correspondences,
                                 Matrix4& transformation_matrix) const
 {
-  std::vector<Pair> pairs;
-  pairs.reserve(correspondences.size());
-  for (const auto& c : correspondences)
-    if (c.index_query >= 0 && c.index_match >= 0)
-      pairs.push_back(
-          {static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
-  estimate(cloud_src, cloud_tgt, pairs, transformation_matrix);
+  estimate(cloud_src, cloud_tgt, makePairs(correspondences), transformation_matrix);
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -279,14 +291,9 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::compu
     const pcl::Correspondences& correspondences,
     const Eigen::Matrix4d& T_increment) const
 {
-  std::vector<Pair> pairs;
-  pairs.reserve(correspondences.size());
-  for (const auto& c : correspondences)
-    if (c.index_query >= 0 && c.index_match >= 0)
-      pairs.push_back(
-          {static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
   EstimateDiagnostics diag;
-  return accumulate(cloud_src, cloud_tgt, pairs, T_increment, diag).cost();
+  return accumulate(cloud_src, cloud_tgt, makePairs(correspondences), T_increment, diag)
+      .cost();
 }
 
 } // namespace pcl_penalty_icp
