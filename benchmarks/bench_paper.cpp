@@ -30,12 +30,13 @@
 #include <pcl/console/print.h>
 
 #include <chrono>
-#include <cstdlib>
-#include <map>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -135,13 +136,15 @@ evaluate(const std::string& run_dir,
 
   // Per-pose errors for the plots.
   std::ostringstream e;
-  e << "stamp,distance,position_error,pitch_error_deg,roll_error_deg\n";
+  e << "stamp,distance,position_error,pitch_error_deg,roll_error_deg,z,gt_z\n";
+  e << std::setprecision(16);
   const auto pairs = ppi::eval::associateByStamp(est, gt);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& [ie, ig] = pairs[k];
     e << est[ie].stamp << "," << pitch[k].first << ","
       << (est[ie].pose.translation() - gt[ig].pose.translation()).norm() << ","
-      << pitch[k].second << "," << roll[k].second << "\n";
+      << pitch[k].second << "," << roll[k].second << ","
+      << est[ie].pose.translation().z() << "," << gt[ig].pose.translation().z() << "\n";
   }
   ppi::io::writeTextAtomically(run_dir + "/errors.csv", e.str());
 

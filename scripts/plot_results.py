@@ -19,6 +19,7 @@ Debian: apt-get install -y python3-matplotlib; run with /usr/bin/python3.
 """
 
 import argparse
+import bisect
 import csv
 import math
 import os
@@ -102,10 +103,20 @@ def plot_trajectories(paper, preset, out_dir):
             d = column(err, "distance")
             pitch.plot(d, column(err, "pitch_error_deg"), color=c, lw=1.0, label=mode)
             # Height of the estimate against ground-truth distance (same association).
-            stamps = {round(s, 6) for s in column(err, "stamp")}
-            zz = [zi for ti, zi in zip(t, z) if round(ti, 6) in stamps]
-            if len(zz) == len(d):
-                height.plot(d, zz, color=c, lw=1.0, label=mode)
+            if "z" in err[0]:
+                height.plot(d, column(err, "z"), color=c, lw=1.0, label=mode)
+            else:
+                # Older errors.csv without z: nearest trajectory stamp (within 0.05 s).
+                pts = []
+                for di, s in zip(d, column(err, "stamp")):
+                    k = bisect.bisect_left(t, s)
+                    best = min((j for j in (k - 1, k) if 0 <= j < len(t)),
+                               key=lambda j: abs(t[j] - s), default=None)
+                    if best is not None and abs(t[best] - s) < 0.05:
+                        pts.append((di, z[best]))
+                if pts:
+                    height.plot([p[0] for p in pts], [p[1] for p in pts], color=c, lw=1.0,
+                                label=mode)
         plotted = True
     if not plotted:
         plt.close(fig)

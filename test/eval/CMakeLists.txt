@@ -1,7 +1,7 @@
 ppi_add_test(test_trajectory_metrics test_trajectory_metrics.cpp LIBS pcl_penalty_icp::eval)
 ppi_add_test(test_map_metrics test_map_metrics.cpp LIBS pcl_penalty_icp::eval)
 
-# End to end: bench_paper on the small `mini` preset (every 4th scan) in all four
+# End to end: bench_paper on the small `mini` preset (every 4th scan, first 8 mapped) in all four
 # configurations; the check fails unless the CSV has one row per configuration.
 if(TARGET bench_paper)
   add_test(NAME bench_paper_mini

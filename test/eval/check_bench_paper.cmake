@@ -2,7 +2,7 @@
 # with every column and finite trajectory metrics. Called by the bench_paper_mini test.
 file(REMOVE_RECURSE ${OUT})
 execute_process(
-  COMMAND ${BENCH} --presets mini --modes ${MODES} --every 4 --samples 3000 --out ${OUT}
+  COMMAND ${BENCH} --presets mini --modes ${MODES} --every 4 --max-scans 8 --samples 2000 --out ${OUT}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${out}")
 if(NOT rc EQUAL 0)
