@@ -147,6 +147,13 @@ public:
   {
     return kernel_;
   }
+  /** \brief Per-source-point weights (indexed like the source cloud), multiplied into
+   * the robust weight w of eq. 7; null (the default) means 1 for every point. */
+  void
+  setSourceWeights(const pcl::shared_ptr<const std::vector<float>>& weights)
+  {
+    source_weights_ = weights;
+  }
   /** \brief Targets with fewer points fail align() (hasConverged() == false). */
   void
   setMinTargetPoints(std::size_t n)
@@ -228,6 +235,7 @@ protected:
   double scale_ = 0.0;
   double effective_scale_ = 0.0;
   RobustKernel kernel_;
+  pcl::shared_ptr<const std::vector<float>> source_weights_;
   std::size_t min_target_points_ = 10;
   Matrix6d final_hessian_ = Matrix6d::Zero();
   Eigen::Vector3d final_hessian_centre_ = Eigen::Vector3d::Zero();

@@ -313,3 +313,30 @@ TEST(PointToGaussianEstimator, PlaneLeavesUnconstrainedDirections)
   const Eigen::AngleAxisf aa(Eigen::Matrix3f(inc.topLeftCorner<3, 3>()));
   EXPECT_NEAR(aa.angle() * aa.axis().z(), 0.0, 1e-6); // no rotation about the normal
 }
+
+TEST(PointToGaussianEstimator, PerPointWeights)
+{
+  auto tgt = ppi_test::makeScene<pcl::PointXYZ>(0.01, 1, 0.5);
+  pcl::PointCloud<pcl::PointXYZ> src;
+  pcl::transformPointCloud(
+      *tgt, src, makeTransform(0.01, 0.0, 0.02, {0.1, -0.1, 0.05}));
+  auto g = pcl::make_shared<PointGaussians>();
+  computePointGaussians<pcl::PointXYZ>(tgt, GaussianEstimationParams(), *g);
+  TransformationEstimationPointToGaussian<pcl::PointXYZ, pcl::PointXYZ, double> est;
+  est.setTargetGaussians(g);
+  const auto all = identityCorrespondences<pcl::PointXYZ>(src.size());
+  pcl::Correspondences even;
+  auto w = pcl::make_shared<std::vector<float>>(src.size(), 0.0f);
+  for (std::size_t i = 0; i < src.size(); i += 2) {
+    even.push_back(all[i]);
+    (*w)[i] = 1.0f;
+  }
+  Eigen::Matrix4d only_even, weighted, unweighted;
+  est.estimateRigidTransformation(src, *tgt, even, only_even);
+  est.estimateRigidTransformation(src, *tgt, all, unweighted);
+  est.setSourceWeights(w); // weight 0 on odd points == leaving them out
+  est.estimateRigidTransformation(src, *tgt, all, weighted);
+  EXPECT_LT((weighted - only_even).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((weighted - unweighted).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(est.getLastDiagnostics().correspondences, even.size());
+}

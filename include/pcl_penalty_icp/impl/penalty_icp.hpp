@@ -125,6 +125,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
   estimator_->setRobustKernel(kernel_);
   estimator_->setTargetGaussians(target_gaussians_);
   estimator_->setPenalties(penalties_);
+  estimator_->setSourceWeights(source_weights_);
   if (mode_ == CostMode::GaussianToGaussian) {
     if (source_gaussians_dirty_ || !source_gaussians_
         || source_gaussians_->size() != input_->size()) {

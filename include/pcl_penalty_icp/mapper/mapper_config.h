@@ -40,12 +40,12 @@ struct MapperConfig
   // --- scan filtering (PCL filters) ---
   double min_range = 1.5;  ///< m: drop returns closer (the platform itself)
   double max_range = 100.0; ///< m: drop returns farther
-  double voxel_leaf = 0.4; ///< m: voxel grid of the scan used for registration
+  double voxel_leaf = 0.5; ///< m: voxel grid of the scan used for registration
 
   // --- map ---
   double epsilon = 0.05;  ///< m: a scan point is inserted only if no map point is closer
   double r_max = 100.0;   ///< m: cut map radius around the sensor (<= 0: whole map)
-  double target_leaf = 0.25; ///< m: one registration point (Gaussian) per voxel of this size
+  double target_leaf = 0.3; ///< m: one registration point (Gaussian) per voxel of this size
   double tile_size = 25.0;   ///< m: tiles of the registration points (cut-map gathering)
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
@@ -56,7 +56,7 @@ struct MapperConfig
   int gaussian_min_neighbours = 6;
 
   // --- ICP ---
-  int icp_max_iterations = 30;
+  int icp_max_iterations = 20;
   double icp_max_correspondence_distance = 1.0; ///< m
   double icp_translation_epsilon = 1e-3;        ///< m: convergence on the step
   double icp_rotation_epsilon = 5e-4;           ///< rad: convergence on the step

@@ -36,7 +36,7 @@ wrapAngle(double a);
  * `heading_estimation_distance` metres of such track give the initial estimate (a
  * length-weighted circular mean); afterwards each observation corrects the offset by
  * `heading_correction_gain` (the IMU heading stays corrected while moving). Standing
- * still, slow motion, a fix worse than 0.5 m or a gap over 2 s restarts the stretch
+ * still, slow motion, a fix worse than 0.1 m (RTK float or worse) or a gap over 2 s restarts the stretch
  * and corrects nothing. After the initial estimate, observations more than 60 deg off
  * (reversing) are ignored. */
 class HeadingOffsetEstimator
