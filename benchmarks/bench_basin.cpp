@@ -29,12 +29,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <memory>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -391,13 +392,12 @@ main(int argc, char** argv)
       "deg; rows translation offset (m), columns rotation offset (deg)\n",
       opt.max_error_m,
       opt.max_error_deg);
-  std::string last;
+  std::set<std::string> printed;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
     const std::string key = c.dataset + " / " + c.method;
-    if (key == last)
+    if (!printed.insert(key).second)
       continue;
-    last = key;
     int succ = 0, tot = 0;
     double ms = 0;
     for (const auto& q : cells)
