@@ -55,3 +55,10 @@ if(TARGET pcl_penalty_icp_sim)
     message(STATUS "pcl_penalty_icp: Open3D not found, bench_basin has no Open3D peers")
   endif()
 endif()
+
+# bench_mapper: time per scan with/without the cut map, map size, bytes per point (lake).
+if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
+  add_executable(bench_mapper bench_mapper.cpp)
+  target_link_libraries(bench_mapper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::sim)
+  target_compile_options(bench_mapper PRIVATE ${PPI_WARNINGS})
+endif()

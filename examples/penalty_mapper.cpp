@@ -37,7 +37,8 @@ main(int argc, char** argv)
   double epsilon = -1, r_max = -1e9, voxel = -1;
   bool no_map = false, quiet = false, online_heading = false;
   io::OpenDatasetOptions open_options;
-  app.add_option("--dataset", dataset_path,
+  app.add_option("--dataset",
+                 dataset_path,
                  "dataset folder (native, KITTI raw, scan folder) or ROS bag");
   app.add_option("--mode", mode, "prior | baseline | penalty-gnss | penalty")
       ->capture_default_str();
@@ -52,11 +53,14 @@ main(int argc, char** argv)
   app.add_option("--preset", preset, "simulated preset when no --dataset is given")
       ->capture_default_str();
   app.add_option("--seed", seed, "simulation seed")->capture_default_str();
-  app.add_option("--lidar-topic", open_options.bag.points_topic, "ROS bag PointCloud2 topic");
-  app.add_option("--gnss-topic", open_options.bag.gnss_topic, "ROS bag NavSatFix topic");
+  app.add_option(
+      "--lidar-topic", open_options.bag.points_topic, "ROS bag PointCloud2 topic");
+  app.add_option(
+      "--gnss-topic", open_options.bag.gnss_topic, "ROS bag NavSatFix topic");
   app.add_option("--imu-topic", open_options.bag.imu_topic, "ROS bag Imu topic");
   app.add_flag("--no-map", no_map, "do not write map.pcd");
-  app.add_flag("--online-heading", online_heading,
+  app.add_flag("--online-heading",
+               online_heading,
                "estimate the heading offset online instead of from the whole streams");
   app.add_flag("-q,--quiet", quiet, "no progress output");
   CLI11_PARSE(app, argc, argv);
@@ -82,8 +86,8 @@ main(int argc, char** argv)
       auto sim_config = pcl_penalty_icp::sim::presetConfig(preset);
       sim_config.seed = seed;
       dataset_path = (fs::path(out) / ("sim_" + preset)).string();
-      std::cout << "No --dataset: simulating the built-in '" << preset << "' preset into "
-                << dataset_path << "\n";
+      std::cout << "No --dataset: simulating the built-in '" << preset
+                << "' preset into " << dataset_path << "\n";
       const auto t0 = std::chrono::steady_clock::now();
       const auto s = pcl_penalty_icp::sim::simulateDataset(sim_config, dataset_path);
       std::cout << "simulated " << s.scans_written << " scans, " << s.route_length_m
@@ -110,8 +114,7 @@ main(int argc, char** argv)
               << (options.write_map ? "map.pcd," : "")
               << "trajectory.tum,scans.csv,summary.txt}\n";
     return summary.interrupted ? 130 : 0;
-  }
-  catch (const std::exception& e) {
+  } catch (const std::exception& e) {
     std::cerr << "penalty_mapper: " << e.what() << "\n";
     return 1;
   }

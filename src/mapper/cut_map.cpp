@@ -5,7 +5,8 @@
 namespace pcl_penalty_icp {
 namespace mapper {
 
-CutMap::CutMap(const MapperConfig& config) : config_(config)
+CutMap::CutMap(const MapperConfig& config)
+: config_(config)
 {
   radius_ = config.r_max > 0.0
                 ? std::max(config.r_max - config.rebuild_distance, 0.5 * config.r_max)

@@ -47,7 +47,8 @@ std::uint64_t
 voxelKey(std::int64_t ix, std::int64_t iy, std::int64_t iz)
 {
   constexpr std::int64_t m = (1 << 21) - 1;
-  return (static_cast<std::uint64_t>(ix & m) << 42) | (static_cast<std::uint64_t>(iy & m) << 21)
+  return (static_cast<std::uint64_t>(ix & m) << 42)
+         | (static_cast<std::uint64_t>(iy & m) << 21)
          | static_cast<std::uint64_t>(iz & m);
 }
 
@@ -67,7 +68,7 @@ VoxelHashMap::find(std::uint64_t key) const
 void
 VoxelHashMap::set(std::uint64_t key, std::uint32_t value)
 {
-  if ((size_ + 1) * 10 > keys_.size() * 7)
+  if ((size_ + 1) * 100 > keys_.size() * 85)
     grow();
   for (std::uint64_t i = mix(key) & mask_;; i = (i + 1) & mask_) {
     if (keys_[i] == key) {
@@ -99,7 +100,9 @@ VoxelHashMap::grow()
 }
 
 LocalMap::LocalMap(const MapperConfig& config)
-: epsilon_(config.epsilon), target_leaf_(config.target_leaf), tile_size_(config.tile_size)
+: epsilon_(config.epsilon)
+, target_leaf_(config.target_leaf)
+, tile_size_(config.tile_size)
 {
   gaussian_params_.k_neighbours = config.gaussian_k;
   gaussian_params_.radius = config.gaussian_radius;
@@ -135,8 +138,7 @@ LocalMap::tileFor(const Eigen::Vector3f& p)
   tile_index_.set(key, t);
   if (tiles_.size() == 1) {
     tile_min_ = tile_max_ = c;
-  }
-  else {
+  } else {
     tile_min_ = tile_min_.cwiseMin(c);
     tile_max_ = tile_max_.cwiseMax(c);
   }
@@ -208,8 +210,9 @@ LocalMap::gatherTarget(const Eigen::Vector3d& centre,
           // Distance from the centre to the tile's box.
           const Eigen::Vector3d bmin = Eigen::Vector3d(ix, iy, iz) * tile_size_;
           const Eigen::Vector3d bmax = bmin + Eigen::Vector3d::Constant(tile_size_);
-          const Eigen::Vector3d d
-              = (bmin - centre).cwiseMax(centre - bmax).cwiseMax(Eigen::Vector3d::Zero());
+          const Eigen::Vector3d d = (bmin - centre)
+                                        .cwiseMax(centre - bmax)
+                                        .cwiseMax(Eigen::Vector3d::Zero());
           if (d.squaredNorm() > r2)
             continue;
         }
@@ -237,7 +240,8 @@ LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
 {
   out.resize(refs.size());
   const int k = gaussian_params_.k_neighbours;
-  const float r2 = static_cast<float>(gaussian_params_.radius * gaussian_params_.radius);
+  const float r2
+      = static_cast<float>(gaussian_params_.radius * gaussian_params_.radius);
   const auto n = static_cast<std::ptrdiff_t>(refs.size());
 #pragma omp parallel
   {
@@ -254,13 +258,12 @@ LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
           if (d2[j] <= r2)
             kept.push_back(idx[j]);
         if (static_cast<int>(kept.size()) >= gaussian_params_.min_neighbours) {
-          Eigen::Matrix3d cov;
+          Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
           Eigen::Vector4d mean;
           pcl::computeMeanAndCovarianceMatrix(cloud, kept, cov, mean);
           tp.gaussian = gaussianFromCovariance(cov, gaussian_params_);
           tp.gaussian_final = tp.gaussian.valid && static_cast<int>(kept.size()) >= k;
-        }
-        else
+        } else
           tp.gaussian.valid = false;
       }
       out[i] = tp.gaussian;

@@ -16,7 +16,8 @@ namespace {
 double
 msSince(std::chrono::steady_clock::time_point t0)
 {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now()
+                                                   - t0)
       .count();
 }
 
@@ -67,11 +68,11 @@ Mapper::penaltiesFor(const PriorEstimate& prior) const
     out.push_back(makeGnssPenalty(prior.gnss->position_enu,
                                   prior.gnss->covariance,
                                   extrinsics_.gnss_lever_arm_scan));
-  }
-  catch (const std::invalid_argument& e) {
-    PCL_WARN("[pcl_penalty_icp::Mapper::process] GNSS fix at %.3f gives no penalty: %s\n",
-             prior.gnss->stamp,
-             e.what());
+  } catch (const std::invalid_argument& e) {
+    PCL_WARN(
+        "[pcl_penalty_icp::Mapper::process] GNSS fix at %.3f gives no penalty: %s\n",
+        prior.gnss->stamp,
+        e.what());
     out.clear();
   }
   return out;
@@ -104,9 +105,11 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   icp_->setInputSource(scan);
   pcl::PointCloud<pcl::PointXYZ> aligned;
   const int verbosity_was = static_cast<int>(pcl::console::getVerbosityLevel());
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); // failures are reported below
+  pcl::console::setVerbosityLevel(
+      pcl::console::L_ALWAYS); // failures are reported below
   icp_->align(aligned, prior.T_map_scan.matrix().cast<float>());
-  pcl::console::setVerbosityLevel(static_cast<pcl::console::VERBOSITY_LEVEL>(verbosity_was));
+  pcl::console::setVerbosityLevel(
+      static_cast<pcl::console::VERBOSITY_LEVEL>(verbosity_was));
 
   const auto& trace = icp_->getTrace();
   report.icp_iterations = static_cast<int>(trace.size());
@@ -184,17 +187,17 @@ Mapper::process(const io::Frame& frame)
                              + " raw, " + std::to_string(scan.non_finite)
                              + " non-finite)";
     insert = false;
-  }
-  else if (config_.mode != MapperMode::Prior && map_->size() > 0) {
+  } else if (config_.mode != MapperMode::Prior && map_->size() > 0) {
     T = registerScan(scan.voxel, prior, report);
     insert = !report.fallback;
   }
   report.time_register_ms = msSince(t0);
   if (report.fallback) {
     ++fallbacks_;
-    PCL_DEBUG("[pcl_penalty_icp::Mapper::process] scan %zu falls back to the prior: %s\n",
-              frame.index,
-              report.fallback_reason.c_str());
+    PCL_DEBUG(
+        "[pcl_penalty_icp::Mapper::process] scan %zu falls back to the prior: %s\n",
+        frame.index,
+        report.fallback_reason.c_str());
   }
 
   // 3. update

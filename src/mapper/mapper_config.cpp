@@ -210,7 +210,8 @@ fields()
     m["icp_translation_epsilon"] = field(&MapperConfig::icp_translation_epsilon);
     m["icp_rotation_epsilon"] = field(&MapperConfig::icp_rotation_epsilon);
     m["scale"] = field(&MapperConfig::scale);
-    m["heading_estimation_distance"] = field(&MapperConfig::heading_estimation_distance);
+    m["heading_estimation_distance"]
+        = field(&MapperConfig::heading_estimation_distance);
     m["moving_speed"] = field(&MapperConfig::moving_speed);
     m["heading_track_segment"] = field(&MapperConfig::heading_track_segment);
     m["heading_correction_gain"] = field(&MapperConfig::heading_correction_gain);
@@ -226,14 +227,13 @@ fields()
     m["attitude.heading_arm"] = attitudeField(&AttitudePenaltyConfig::heading_arm);
     m["attitude.roll_pitch_stddev"]
         = attitudeField(&AttitudePenaltyConfig::roll_pitch_stddev);
-    m["attitude.heading_stddev"] = attitudeField(&AttitudePenaltyConfig::heading_stddev);
-    m["robust_kernel.type"] = {[](MapperConfig& c, const YAML::Node& n) {
-                                 c.robust_kernel.type
-                                     = parseRobustKernelType(n.as<std::string>());
-                               },
-                               [](const MapperConfig& c) {
-                                 return toString(c.robust_kernel.type);
-                               }};
+    m["attitude.heading_stddev"]
+        = attitudeField(&AttitudePenaltyConfig::heading_stddev);
+    m["robust_kernel.type"]
+        = {[](MapperConfig& c, const YAML::Node& n) {
+             c.robust_kernel.type = parseRobustKernelType(n.as<std::string>());
+           },
+           [](const MapperConfig& c) { return toString(c.robust_kernel.type); }};
     m["robust_kernel.scale"] = {[](MapperConfig& c, const YAML::Node& n) {
                                   c.robust_kernel.scale = n.as<double>();
                                 },
@@ -266,8 +266,7 @@ readMapping(const YAML::Node& node,
       throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
     try {
       it->second.read(config, kv.second);
-    }
-    catch (const std::exception& e) {
+    } catch (const std::exception& e) {
       throw std::runtime_error(path + ": bad value for '" + key + "': " + e.what());
     }
   }
@@ -281,8 +280,7 @@ loadMapperConfigYaml(const std::string& path)
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  }
-  catch (const std::exception& e) {
+  } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read mapper config: " + e.what());
   }
   MapperConfig config;
@@ -293,8 +291,7 @@ loadMapperConfigYaml(const std::string& path)
   readMapping(root, "", path, config);
   try {
     config.validate();
-  }
-  catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
   return config;

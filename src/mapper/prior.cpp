@@ -38,9 +38,10 @@ slerpImu(const std::vector<io::ImuSample>& imu, double t, bool& ok)
   ok = false;
   if (imu.empty() || t < imu.front().stamp || t > imu.back().stamp)
     return Eigen::Quaterniond::Identity();
-  auto it = std::lower_bound(imu.begin(), imu.end(), t, [](const io::ImuSample& s, double v) {
-    return s.stamp < v;
-  });
+  auto it = std::lower_bound(
+      imu.begin(), imu.end(), t, [](const io::ImuSample& s, double v) {
+        return s.stamp < v;
+      });
   ok = true;
   if (it == imu.begin())
     return it->orientation;
@@ -81,13 +82,14 @@ HeadingOffsetEstimator::setOffset(double delta)
 }
 
 bool
-HeadingOffsetEstimator::add(const io::GnssFix& fix, const Eigen::Quaterniond& R_world_imu)
+HeadingOffsetEstimator::add(const io::GnssFix& fix,
+                            const Eigen::Quaterniond& R_world_imu)
 {
   if (!(fix.stamp > last_stamp_))
     return false;
   last_stamp_ = fix.stamp;
   const double sigma = horizontalSigma(fix);
-  if (!usable(fix) || sigma > 0.5 || !R_world_imu.coeffs().allFinite()) {
+  if (!usable(fix) || sigma > 0.1 || !R_world_imu.coeffs().allFinite()) {
     anchor_.reset(); // a bad fix breaks the stretch
     return false;
   }
@@ -131,7 +133,8 @@ HeadingOffsetEstimator::add(const io::GnssFix& fix, const Eigen::Quaterniond& R_
     return true;
   }
   distance_used_ += dist;
-  offset_ = wrapAngle(offset_ + config_.heading_correction_gain * wrapAngle(obs - offset_));
+  offset_
+      = wrapAngle(offset_ + config_.heading_correction_gain * wrapAngle(obs - offset_));
   return true;
 }
 
@@ -159,7 +162,8 @@ estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
 Prior::Prior(const MapperConfig& config, const io::Extrinsics& extrinsics)
 : config_(config)
 , extrinsics_(extrinsics)
-, R_imu_scan_(Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
+, R_imu_scan_(
+      Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
 , heading_(config)
 {}
 
@@ -201,10 +205,10 @@ Prior::predict(const io::Frame& frame)
     if (config_.mode == MapperMode::Prior || frames_ == 0 || !last_imu_) {
       R = est.R_map_scan_imu->toRotationMatrix();
       est.rotation_source = "imu";
-    }
-    else {
+    } else {
       const Eigen::Quaterniond prev = mapScanFromImu(*last_imu_);
-      R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix() * last_pose_.linear();
+      R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix()
+          * last_pose_.linear();
       est.rotation_source = "imu-increment";
     }
   }
@@ -217,12 +221,12 @@ Prior::predict(const io::Frame& frame)
     const Eigen::Vector3d predicted = cv * extrinsics_.gnss_lever_arm_scan;
     const double sigma = std::sqrt(f.covariance.trace());
     const double age = std::max(0.0, frame.stamp - last_accepted_fix_stamp_);
-    const double gate = config_.gnss_gate_sigmas * sigma + 1.0 + 0.5 * std::min(age, 60.0);
-    if (frames_ < 2 || (f.position_enu - predicted).norm() <= gate) {
+    const double gate
+        = config_.gnss_gate_sigmas * sigma + 1.0 + 0.5 * std::min(age, 60.0);
+    if (frames_ == 0 || (f.position_enu - predicted).norm() <= gate) {
       fix = f;
       est.gnss = f;
-    }
-    else
+    } else
       est.gnss_rejected = true;
   }
 
@@ -233,9 +237,8 @@ Prior::predict(const io::Frame& frame)
   if (fix && (config_.mode == MapperMode::Prior || frames_ == 0)) {
     t = fix->position_enu - R * lever;
     est.translation_source = "gnss";
-  }
-  else if (fix && anchor_fix_ && goodForIncrement(*fix)
-           && fix->stamp - anchor_fix_->stamp <= 1.0 + 1e-9) {
+  } else if (fix && anchor_fix_ && goodForIncrement(*fix)
+             && fix->stamp - anchor_fix_->stamp <= 1.0 + 1e-9) {
     const Eigen::Matrix3d R_anchor = anchor_pose_.linear();
     t = anchor_pose_.translation() + (fix->position_enu - R * lever)
         - (anchor_fix_->position_enu - R_anchor * lever);
@@ -247,7 +250,9 @@ Prior::predict(const io::Frame& frame)
 }
 
 void
-Prior::update(const io::Frame& frame, const PriorEstimate& prior, const Eigen::Isometry3d& T)
+Prior::update(const io::Frame& frame,
+              const PriorEstimate& prior,
+              const Eigen::Isometry3d& T)
 {
   if (frames_ > 0) {
     const double dt = frame.stamp - last_stamp_;

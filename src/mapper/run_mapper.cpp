@@ -30,7 +30,8 @@ onSigint(int)
 class SigintGuard
 {
 public:
-  explicit SigintGuard(bool on) : on_(on)
+  explicit SigintGuard(bool on)
+  : on_(on)
   {
     if (on_) {
       g_sigint = 0;
@@ -72,7 +73,10 @@ class Progress
 {
 public:
   Progress(std::ostream& os, bool enabled, bool tty, std::size_t total)
-  : os_(os), enabled_(enabled), tty_(tty), total_(total)
+  : os_(os)
+  , enabled_(enabled)
+  , tty_(tty)
+  , total_(total)
   {}
   void
   update(std::size_t done, double elapsed, std::size_t map_size, std::size_t fallbacks)
@@ -209,14 +213,14 @@ runMapper(const io::Dataset& dataset,
   RunSummary summary;
   summary.scans_in_dataset = dataset.size();
   Mapper mapper(config, dataset.info().extrinsics);
-  if (options.heading_from_streams && !dataset.gnss().empty() && !dataset.imu().empty()) {
+  if (options.heading_from_streams && !dataset.gnss().empty()
+      && !dataset.imu().empty()) {
     const auto delta = estimateHeadingOffset(dataset.gnss(), dataset.imu(), config);
     if (delta) {
       mapper.setHeadingOffset(*delta);
       log << "heading offset from the first " << config.heading_estimation_distance
           << " m of GNSS track: " << *delta * 180.0 / M_PI << " deg\n";
-    }
-    else
+    } else
       log << "heading offset: not enough forward GNSS track in the streams, estimated "
              "online\n";
   }

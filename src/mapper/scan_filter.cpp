@@ -8,7 +8,8 @@ namespace pcl_penalty_icp {
 namespace mapper {
 
 FilteredScan
-filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan, const MapperConfig& config)
+filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
+           const MapperConfig& config)
 {
   FilteredScan out;
   out.full = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();

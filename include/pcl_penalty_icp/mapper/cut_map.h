@@ -25,8 +25,7 @@ public:
 
   /** \brief Rebuilds from `map` if needed for a sensor at `sensor`; returns true when
    * it rebuilt. `force`: rebuild regardless. */
-  bool
-  update(LocalMap& map, const Eigen::Vector3d& sensor, bool force = false);
+  bool update(LocalMap& map, const Eigen::Vector3d& sensor, bool force = false);
 
   /** \brief Marks the cut map stale (e.g. after points were inserted far from it). */
   void

@@ -30,11 +30,9 @@ class VoxelHashMap
 public:
   static constexpr std::uint32_t kNone = 0xffffffffu;
   /** \brief The value stored for `key`, or kNone. */
-  std::uint32_t
-  find(std::uint64_t key) const;
+  std::uint32_t find(std::uint64_t key) const;
   /** \brief Sets key -> value (inserting or overwriting). */
-  void
-  set(std::uint64_t key, std::uint32_t value);
+  void set(std::uint64_t key, std::uint32_t value);
   std::size_t
   size() const
   {
@@ -43,12 +41,12 @@ public:
   std::size_t
   memoryBytes() const
   {
-    return keys_.capacity() * sizeof(std::uint64_t) + values_.capacity() * sizeof(std::uint32_t);
+    return keys_.capacity() * sizeof(std::uint64_t)
+           + values_.capacity() * sizeof(std::uint32_t);
   }
 
 private:
-  void
-  grow();
+  void grow();
   std::vector<std::uint64_t> keys_;
   std::vector<std::uint32_t> values_;
   std::size_t size_ = 0;
@@ -56,8 +54,7 @@ private:
 };
 
 /** \brief Packs integer voxel coordinates (21 bits each, signed) into one key. */
-std::uint64_t
-voxelKey(std::int64_t ix, std::int64_t iy, std::int64_t iz);
+std::uint64_t voxelKey(std::int64_t ix, std::int64_t iy, std::int64_t iz);
 
 /** \brief One registration point of the map: position and its Gaussian (computed
  * once from the map around it, the first time it is part of a cut map with a full
@@ -92,20 +89,17 @@ public:
 
   /** \brief Inserts the points (map frame) farther than epsilon from every map point
    * and from each other; non-finite points are skipped. Returns how many went in. */
-  std::size_t
-  insert(const pcl::PointCloud<pcl::PointXYZ>& points_map);
+  std::size_t insert(const pcl::PointCloud<pcl::PointXYZ>& points_map);
 
   /** \brief True when a map point lies within `radius` (<= epsilon) of p. */
-  bool
-  hasPointWithin(const Eigen::Vector3f& p, float radius) const;
+  bool hasPointWithin(const Eigen::Vector3f& p, float radius) const;
 
   /** \brief Registration points within `radius` of `centre` (radius <= 0: all), read
    * only from the tiles that intersect the ball. */
-  void
-  gatherTarget(const Eigen::Vector3d& centre,
-               double radius,
-               pcl::PointCloud<pcl::PointXYZ>& cloud,
-               std::vector<TargetRef>& refs) const;
+  void gatherTarget(const Eigen::Vector3d& centre,
+                    double radius,
+                    pcl::PointCloud<pcl::PointXYZ>& cloud,
+                    std::vector<TargetRef>& refs) const;
 
   TargetPoint&
   target(const TargetRef& ref)
@@ -129,24 +123,20 @@ public:
     return num_targets_;
   }
   /** \brief Bytes allocated by the map (points, hashes, tiles, target points). */
-  std::size_t
-  memoryBytes() const;
+  std::size_t memoryBytes() const;
 
   /** \brief Every map point. */
-  pcl::PointCloud<pcl::PointXYZ>::Ptr
-  points() const;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points() const;
   /** \brief Every map point with the normal (n1) and curvature of its voxel's
    * registration point; Gaussians not yet computed are computed here. */
-  pcl::PointCloud<pcl::PointNormal>::Ptr
-  pointsWithNormals();
+  pcl::PointCloud<pcl::PointNormal>::Ptr pointsWithNormals();
 
   /** \brief Computes the Gaussians of target points `refs` (positions `cloud`, kd-tree
    * `tree` on it) that have none final yet; fills `out` (one per ref). */
-  void
-  updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                  const pcl::search::KdTree<pcl::PointXYZ>& tree,
-                  const std::vector<TargetRef>& refs,
-                  PointGaussians& out);
+  void updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                       const pcl::search::KdTree<pcl::PointXYZ>& tree,
+                       const std::vector<TargetRef>& refs,
+                       PointGaussians& out);
 
   const GaussianEstimationParams&
   gaussianParams() const
@@ -160,8 +150,7 @@ private:
     std::vector<TargetPoint> points;
     Eigen::Vector3i coord;
   };
-  std::uint32_t
-  tileFor(const Eigen::Vector3f& p);
+  std::uint32_t tileFor(const Eigen::Vector3f& p);
 
   double epsilon_;
   double target_leaf_;
@@ -172,7 +161,7 @@ private:
   VoxelHashMap cells_;               ///< epsilon voxel -> first point
   VoxelHashMap target_voxels_;       ///< target voxel -> index in target_refs_
   std::vector<TargetRef> target_refs_;
-  VoxelHashMap tile_index_;          ///< tile coordinate -> index in tiles_
+  VoxelHashMap tile_index_; ///< tile coordinate -> index in tiles_
   std::vector<Tile> tiles_;
   Eigen::Vector3i tile_min_ = Eigen::Vector3i::Constant(0);
   Eigen::Vector3i tile_max_ = Eigen::Vector3i::Constant(-1);

@@ -62,23 +62,21 @@ public:
   /** \throws std::invalid_argument when the config is invalid. */
   Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics);
   Mapper(const Mapper&) = delete;
-  Mapper&
-  operator=(const Mapper&) = delete;
+  Mapper& operator=(const Mapper&) = delete;
 
   /** \brief Predict -> register -> update for one frame.
    *
    * Documented fallbacks (never an exception for bad data):
    *  - a stamp not after the previous one: the frame is skipped (report.skipped);
-   *  - fewer than min_scan_points after filtering (empty scan, all NaN): the pose is the
-   *    prior and nothing is inserted;
+   *  - fewer than min_scan_points after filtering (empty scan, all NaN): the pose is
+   * the prior and nothing is inserted;
    *  - no GNSS fix: no penalty, constant-velocity translation; no IMU: constant
    *    velocity rotation;
    *  - ICP not converged, too few correspondences, or a result farther from the prior
    *    than fallback_max_translation / fallback_max_rotation_deg: the pose is the prior
    *    and the scan is not inserted (the map is not corrupted).
    * In Prior mode every scan is inserted at the prior pose. */
-  ScanReport
-  process(const io::Frame& frame);
+  ScanReport process(const io::Frame& frame);
 
   const std::vector<io::StampedPose>&
   trajectory() const
@@ -91,11 +89,9 @@ public:
     return reports_;
   }
   /** \brief The map with normals (n1 of the local Gaussian), for pcl_viewer. */
-  pcl::PointCloud<pcl::PointNormal>::Ptr
-  mapCloud() const;
+  pcl::PointCloud<pcl::PointNormal>::Ptr mapCloud() const;
   /** \brief The map points only. */
-  pcl::PointCloud<pcl::PointXYZ>::Ptr
-  mapPoints() const;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr mapPoints() const;
   std::size_t
   mapSize() const
   {
@@ -133,7 +129,8 @@ public:
   }
   /** \brief Sets the offset before the first frame (e.g. from estimateHeadingOffset()
    * on the whole streams). Without it the offset is estimated online and the raw
-   * magnetometer heading is used until heading_estimation_distance of track was seen. */
+   * magnetometer heading is used until heading_estimation_distance of track was seen.
+   */
   void
   setHeadingOffset(double delta)
   {
@@ -158,13 +155,11 @@ public:
 
 private:
   using Icp = PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
-  Penalties
-  penaltiesFor(const PriorEstimate& prior) const;
+  Penalties penaltiesFor(const PriorEstimate& prior) const;
   /** \brief Registers; returns the pose or sets report.fallback. */
-  Eigen::Isometry3d
-  registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
-               const PriorEstimate& prior,
-               ScanReport& report);
+  Eigen::Isometry3d registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
+                                 const PriorEstimate& prior,
+                                 ScanReport& report);
 
   MapperConfig config_;
   io::Extrinsics extrinsics_;

@@ -15,8 +15,7 @@ namespace pcl_penalty_icp {
 namespace mapper {
 
 /** \brief The configurations of the paper plus the GNSS-only penalty. */
-enum class MapperMode
-{
+enum class MapperMode {
   Prior,       ///< GNSS + IMU only, no ICP
   Baseline,    ///< ICP, no penalty
   PenaltyGnss, ///< ICP + one GNSS penalty point
@@ -25,10 +24,8 @@ enum class MapperMode
 
 /** \brief "prior", "baseline", "penalty-gnss", "penalty" (case-insensitive); throws
  * std::invalid_argument naming the accepted names otherwise. */
-MapperMode
-parseMapperMode(const std::string& name);
-std::string
-toString(MapperMode mode);
+MapperMode parseMapperMode(const std::string& name);
+std::string toString(MapperMode mode);
 
 /** \brief Every parameter of the mapper. The defaults are the paper's where it gives
  * one (epsilon 5 cm, r_max 100 m) and otherwise values that work on the simulated
@@ -38,21 +35,22 @@ struct MapperConfig
   MapperMode mode = MapperMode::Penalty;
 
   // --- scan filtering (PCL filters) ---
-  double min_range = 1.5;  ///< m: drop returns closer (the platform itself)
+  double min_range = 1.5;   ///< m: drop returns closer (the platform itself)
   double max_range = 100.0; ///< m: drop returns farther
-  double voxel_leaf = 0.5; ///< m: voxel grid of the scan used for registration
+  double voxel_leaf = 0.5;  ///< m: voxel grid of the scan used for registration
 
   // --- map ---
-  double epsilon = 0.05;  ///< m: a scan point is inserted only if no map point is closer
-  double r_max = 100.0;   ///< m: cut map radius around the sensor (<= 0: whole map)
-  double target_leaf = 0.3; ///< m: one registration point (Gaussian) per voxel of this size
-  double tile_size = 25.0;   ///< m: tiles of the registration points (cut-map gathering)
+  double epsilon = 0.05; ///< m: a scan point is inserted only if no map point is closer
+  double r_max = 100.0;  ///< m: cut map radius around the sensor (<= 0: whole map)
+  double target_leaf
+      = 0.3; ///< m: one registration point (Gaussian) per voxel of this size
+  double tile_size = 25.0; ///< m: tiles of the registration points (cut-map gathering)
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
   double rebuild_distance = 2.0;
   int rebuild_max_scans = 10;
-  int gaussian_k = 20;            ///< neighbours of a registration point's Gaussian
-  double gaussian_radius = 1.5;   ///< m: neighbours farther are ignored
+  int gaussian_k = 20;          ///< neighbours of a registration point's Gaussian
+  double gaussian_radius = 1.5; ///< m: neighbours farther are ignored
   int gaussian_min_neighbours = 6;
 
   // --- ICP ---
@@ -67,7 +65,7 @@ struct MapperConfig
   // --- prior ---
   /// m of GNSS track, moving forward, used to estimate the magnetometer heading offset.
   double heading_estimation_distance = 20.0;
-  double moving_speed = 0.5;        ///< m/s: slower counts as standing still
+  double moving_speed = 0.5;          ///< m/s: slower counts as standing still
   double heading_track_segment = 2.0; ///< m of track per heading observation
   /// Weight of one new track heading observation in the running offset (0: the offset
   /// is never corrected after the initial estimate).
@@ -85,27 +83,24 @@ struct MapperConfig
   double gnss_covariance_scale = 1.0;
 
   // --- fallback: the scan keeps the prior pose and is not inserted ---
-  std::size_t min_correspondences = 100; ///< absolute floor
-  double min_correspondence_ratio = 0.2; ///< of the filtered scan points
-  double fallback_max_translation = 3.0; ///< m away from the prior
+  std::size_t min_correspondences = 100;   ///< absolute floor
+  double min_correspondence_ratio = 0.2;   ///< of the filtered scan points
+  double fallback_max_translation = 3.0;   ///< m away from the prior
   double fallback_max_rotation_deg = 10.0; ///< away from the prior
   std::size_t min_scan_points = 50; ///< filtered scans with fewer are not registered
 
   /** \brief Throws std::invalid_argument naming the first bad field. */
-  void
-  validate() const;
+  void validate() const;
 };
 
 /** \brief Reads a YAML mapping whose keys are MapperConfig member names (attitude.*
  * nested under `attitude:`, the kernel as `robust_kernel: {type: huber, scale: 3}`),
  * starting from the defaults. Unknown keys, bad values and unreadable files throw
  * std::runtime_error naming the file and the key. */
-MapperConfig
-loadMapperConfigYaml(const std::string& path);
+MapperConfig loadMapperConfigYaml(const std::string& path);
 
 /** \brief The configuration as YAML text (loadMapperConfigYaml reads it back). */
-std::string
-toYaml(const MapperConfig& config);
+std::string toYaml(const MapperConfig& config);
 
 } // namespace mapper
 } // namespace pcl_penalty_icp

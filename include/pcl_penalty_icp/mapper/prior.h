@@ -20,12 +20,10 @@ namespace mapper {
 
 /** \brief Yaw (rad, ENU, from east) of the IMU's x axis (the platform's forward
  * axis) under R_world_imu. */
-double
-imuYaw(const Eigen::Quaterniond& R_world_imu);
+double imuYaw(const Eigen::Quaterniond& R_world_imu);
 
 /** \brief Wraps an angle to (-pi, pi]. */
-double
-wrapAngle(double a);
+double wrapAngle(double a);
 
 /** \brief Magnetometer heading offset delta, R_world_imu = Rz(delta) R_map_imu, from
  * the GNSS track while the platform moves forward.
@@ -36,9 +34,9 @@ wrapAngle(double a);
  * `heading_estimation_distance` metres of such track give the initial estimate (a
  * length-weighted circular mean); afterwards each observation corrects the offset by
  * `heading_correction_gain` (the IMU heading stays corrected while moving). Standing
- * still, slow motion, a fix worse than 0.1 m (RTK float or worse) or a gap over 2 s restarts the stretch
- * and corrects nothing. After the initial estimate, observations more than 60 deg off
- * (reversing) are ignored. */
+ * still, slow motion, a fix worse than 0.1 m (RTK float or worse) or a gap over 2 s
+ * restarts the stretch and corrects nothing. After the initial estimate, observations
+ * more than 60 deg off (reversing) are ignored. */
 class HeadingOffsetEstimator
 {
 public:
@@ -47,8 +45,7 @@ public:
   /** \brief Feeds one fix with the IMU orientation at its stamp. Returns true when
    * the fix completed an observation. Fixes must come in stamp order (older ones are
    * ignored). */
-  bool
-  add(const io::GnssFix& fix, const Eigen::Quaterniond& R_world_imu);
+  bool add(const io::GnssFix& fix, const Eigen::Quaterniond& R_world_imu);
 
   bool
   known() const
@@ -63,8 +60,7 @@ public:
   }
   /** \brief Sets a known offset (e.g. estimated beforehand); later observations
    * still correct it. */
-  void
-  setOffset(double delta);
+  void setOffset(double delta);
   /** \brief m of forward track used so far. */
   double
   distanceUsed() const
@@ -93,11 +89,10 @@ private:
  * each fix, fixes outside the IMU time span skipped). Returns the offset once
  * `heading_estimation_distance` of forward track was seen, nullopt otherwise. With
  * `keep_correcting` the offset returned is the one at the end of the streams. */
-std::optional<double>
-estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
-                      const std::vector<io::ImuSample>& imu,
-                      const MapperConfig& config,
-                      bool keep_correcting = false);
+std::optional<double> estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
+                                            const std::vector<io::ImuSample>& imu,
+                                            const MapperConfig& config,
+                                            bool keep_correcting = false);
 
 /** \brief What the prior knows about one scan. */
 struct PriorEstimate
@@ -107,9 +102,10 @@ struct PriorEstimate
   std::optional<io::GnssFix> gnss;
   /// Absolute IMU attitude of the scan frame in the map frame (heading corrected).
   std::optional<Eigen::Quaterniond> R_map_scan_imu;
-  std::string translation_source; ///< "gnss", "gnss-increment", "constant-velocity", "none"
-  std::string rotation_source;    ///< "imu", "imu-increment", "constant-velocity", "none"
-  bool gnss_rejected = false;     ///< a fix was there but failed the gate
+  std::string
+      translation_source; ///< "gnss", "gnss-increment", "constant-velocity", "none"
+  std::string rotation_source; ///< "imu", "imu-increment", "constant-velocity", "none"
+  bool gnss_rejected = false;  ///< a fix was there but failed the gate
 };
 
 /** \brief Predicts each scan's pose from the previous estimate, GNSS and IMU.
@@ -125,12 +121,12 @@ public:
   Prior(const MapperConfig& config, const io::Extrinsics& extrinsics);
 
   /** \brief Prediction for `frame` (also feeds the heading estimator). */
-  PriorEstimate
-  predict(const io::Frame& frame);
+  PriorEstimate predict(const io::Frame& frame);
 
   /** \brief The final pose of the scan last predicted. */
-  void
-  update(const io::Frame& frame, const PriorEstimate& prior, const Eigen::Isometry3d& T);
+  void update(const io::Frame& frame,
+              const PriorEstimate& prior,
+              const Eigen::Isometry3d& T);
 
   HeadingOffsetEstimator&
   heading()
@@ -144,10 +140,8 @@ public:
   }
 
 private:
-  Eigen::Quaterniond
-  mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const;
-  bool
-  goodForIncrement(const io::GnssFix& fix) const;
+  Eigen::Quaterniond mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const;
+  bool goodForIncrement(const io::GnssFix& fix) const;
 
   MapperConfig config_;
   io::Extrinsics extrinsics_;

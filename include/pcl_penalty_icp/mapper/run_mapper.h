@@ -22,7 +22,7 @@ struct RunOptions
   /// Estimate the heading offset from the dataset's whole GNSS/IMU streams before
   /// mapping (first heading_estimation_distance of forward track). Off: online.
   bool heading_from_streams = true;
-  bool write_map = true;     ///< map.pcd (the largest output)
+  bool write_map = true; ///< map.pcd (the largest output)
   /// Progress on `log`: a bar with scans/s and ETA when it is a terminal, plain lines
   /// (about every 10%) otherwise; none when false.
   bool progress = true;
@@ -53,8 +53,7 @@ struct RunSummary
   std::string map_path, trajectory_path, scans_csv_path, summary_path;
 
   /** \brief The summary.txt text. */
-  std::string
-  text() const;
+  std::string text() const;
 };
 
 /** \brief Maps `dataset` and writes into `out_dir` (created), each atomically:
@@ -64,19 +63,17 @@ struct RunSummary
  * summary.txt. On SIGINT or `stop` it stops after the current scan and still writes
  * everything mapped so far (summary.interrupted). Throws std::runtime_error for I/O
  * errors (reading a frame or writing a file) naming the file. */
-RunSummary
-runMapper(const io::Dataset& dataset,
-          const MapperConfig& config,
-          const std::string& out_dir,
-          const RunOptions& options = {});
+RunSummary runMapper(const io::Dataset& dataset,
+                     const MapperConfig& config,
+                     const std::string& out_dir,
+                     const RunOptions& options = {});
 
 /** \brief Writes the outputs of `mapper` (used by runMapper; also for callers driving
  * a Mapper themselves). */
-void
-writeMapperOutputs(const Mapper& mapper,
-                   const std::string& out_dir,
-                   bool write_map,
-                   RunSummary& summary);
+void writeMapperOutputs(const Mapper& mapper,
+                        const std::string& out_dir,
+                        bool write_map,
+                        RunSummary& summary);
 
 } // namespace mapper
 } // namespace pcl_penalty_icp

@@ -22,8 +22,8 @@ struct FilteredScan
 };
 
 /** \brief Filters a scan (null or empty gives empty clouds). */
-FilteredScan
-filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan, const MapperConfig& config);
+FilteredScan filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
+                        const MapperConfig& config);
 
 } // namespace mapper
 } // namespace pcl_penalty_icp

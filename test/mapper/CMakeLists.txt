@@ -1,0 +1,4 @@
+if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
+  ppi_add_test(test_mapper test_mapper.cpp LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
+  ppi_add_test(test_mapper_units test_mapper_units.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree)
+endif()

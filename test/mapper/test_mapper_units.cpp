@@ -1,0 +1,282 @@
+// Mapper pieces on synthetic input and real data (../shared/data): configuration,
+// bad input, the map index, the heading offset on real KITTI OXTS, and baseline
+// mapping of 30 real KITTI-360 scans.
+#include "mapper_test_metrics.h"
+
+#include <pcl_penalty_icp/io/kitti_raw_dataset.h>
+#include <pcl_penalty_icp/io/open_dataset.h>
+#include <pcl_penalty_icp/mapper/mapper.h>
+#include <pcl_penalty_icp/mapper/run_mapper.h>
+
+#include <pcl/common/transforms.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace fs = std::filesystem;
+namespace mp = pcl_penalty_icp::mapper;
+namespace io = pcl_penalty_icp::io;
+
+namespace {
+
+TEST(MapperConfig, ModesAndYaml)
+{
+  EXPECT_EQ(mp::parseMapperMode("penalty-gnss"), mp::MapperMode::PenaltyGnss);
+  EXPECT_EQ(mp::toString(mp::parseMapperMode("Baseline")), "baseline");
+  EXPECT_THROW(mp::parseMapperMode("icp"), std::invalid_argument);
+  const auto dir
+      = fs::temp_directory_path() / ("ppi_cfg_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "ok.yaml");
+    f << "mode: baseline\nepsilon: 0.1\nattitude:\n  heading_stddev: 0.02\n"
+         "robust_kernel: {type: cauchy, scale: 2}\n";
+  }
+  const auto c = mp::loadMapperConfigYaml((dir / "ok.yaml").string());
+  EXPECT_EQ(c.mode, mp::MapperMode::Baseline);
+  EXPECT_DOUBLE_EQ(c.epsilon, 0.1);
+  EXPECT_DOUBLE_EQ(c.attitude.heading_stddev, 0.02);
+  EXPECT_EQ(c.robust_kernel.type, pcl_penalty_icp::RobustKernelType::Cauchy);
+  {
+    std::ofstream f(dir / "bad.yaml");
+    f << "epsilon: 0.1\nr_maxx: 50\n";
+  }
+  try {
+    mp::loadMapperConfigYaml((dir / "bad.yaml").string());
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("r_maxx"), std::string::npos) << e.what();
+  }
+  // The YAML writer round-trips.
+  {
+    std::ofstream f(dir / "round.yaml");
+    f << mp::toYaml(c);
+  }
+  const auto c2 = mp::loadMapperConfigYaml((dir / "round.yaml").string());
+  EXPECT_EQ(c2.mode, c.mode);
+  EXPECT_DOUBLE_EQ(c2.epsilon, c.epsilon);
+  mp::MapperConfig bad;
+  bad.epsilon = -1;
+  EXPECT_THROW(mp::Mapper(bad, io::Extrinsics()), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(LocalMap, EpsilonInsertionAndCut)
+{
+  mp::MapperConfig config;
+  mp::LocalMap map(config);
+  pcl::PointCloud<pcl::PointXYZ> pts;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-60.f, 60.f);
+  for (int i = 0; i < 200000; ++i)
+    pts.push_back(pcl::PointXYZ(u(rng), u(rng), 0.05f * u(rng)));
+  pts.push_back(pcl::PointXYZ(NAN, 0, 0));
+  const std::size_t added = map.insert(pts);
+  EXPECT_EQ(added, map.size());
+  EXPECT_LT(map.size(), pts.size());
+  EXPECT_EQ(map.insert(pts), 0u); // everything already within epsilon
+  const auto all = map.points();
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(all);
+  pcl::Indices idx;
+  std::vector<float> d2;
+  for (std::size_t i = 0; i < all->size(); i += 3) {
+    tree.nearestKSearch((*all)[i], 2, idx, d2);
+    ASSERT_GE(std::sqrt(d2[1]), config.epsilon * (1 - 1e-4));
+  }
+  pcl::PointCloud<pcl::PointXYZ> cut;
+  std::vector<mp::TargetRef> refs;
+  map.gatherTarget(Eigen::Vector3d(10, 0, 0), 20.0, cut, refs);
+  ASSERT_FALSE(cut.empty());
+  std::size_t expected = 0;
+  map.gatherTarget(Eigen::Vector3d::Zero(), 0.0, pts, refs);
+  for (const auto& p : pts)
+    expected += (p.getVector3fMap().cast<double>() - Eigen::Vector3d(10, 0, 0)).norm()
+                <= 20.0;
+  EXPECT_EQ(cut.size(), expected);
+  EXPECT_GT(map.memoryBytes(), map.size() * 16); // at least xyz + chain per point
+}
+
+pcl::PointCloud<pcl::PointXYZI>::Ptr
+boxScan(const Eigen::Isometry3d& T_map_scan)
+{
+  // A room-like scene: floor and three walls seen from inside, in the scan frame.
+  auto scan = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  pcl::PointCloud<pcl::PointXYZI> world;
+  for (float a = -20; a <= 20; a += 0.2f)
+    for (float b = -20; b <= 20; b += 0.2f) {
+      pcl::PointXYZI p;
+      p.intensity = 1;
+      p.getVector3fMap() = Eigen::Vector3f(a, b, -1.5f + 0.02f * std::sin(a));
+      world.push_back(p);
+      if (b > -2 && b < 6) {
+        p.getVector3fMap() = Eigen::Vector3f(a, 20.f, b);
+        world.push_back(p);
+        p.getVector3fMap() = Eigen::Vector3f(20.f, a, b);
+        world.push_back(p);
+        p.getVector3fMap() = Eigen::Vector3f(-20.f + 0.1f * std::cos(a), a, b);
+        world.push_back(p);
+      }
+    }
+  pcl::transformPointCloud(world, *scan, T_map_scan.inverse().matrix().cast<float>());
+  return scan;
+}
+
+TEST(Mapper, BadInputGivesDocumentedFallbacks)
+{
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  mp::Mapper mapper(config, io::Extrinsics());
+  io::Frame f;
+  f.stamp = 10.0;
+  f.scan = boxScan(Eigen::Isometry3d::Identity()); // no GNSS, no IMU
+  auto r = mapper.process(f);
+  EXPECT_FALSE(r.fallback);
+  const std::size_t size0 = mapper.mapSize();
+  EXPECT_GT(size0, 1000u);
+
+  // Empty and null scans: prior pose, nothing inserted.
+  f.stamp = 10.1;
+  f.scan = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
+  r = mapper.process(f);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_NE(r.fallback_reason.find("usable points"), std::string::npos);
+  f.stamp = 10.2;
+  f.scan.reset();
+  r = mapper.process(f);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_EQ(mapper.mapSize(), size0);
+
+  // All-NaN scan.
+  f.stamp = 10.3;
+  f.scan = boxScan(Eigen::Isometry3d::Identity());
+  for (auto& p : *f.scan)
+    p.x = NAN;
+  r = mapper.process(f);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_NE(r.fallback_reason.find("non-finite"), std::string::npos);
+
+  // Some NaN points, a GNSS fix without a position, no IMU: registers fine.
+  f.stamp = 10.4;
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.translation() = Eigen::Vector3d(0.3, 0.1, 0);
+  f.scan = boxScan(moved);
+  for (std::size_t i = 0; i < f.scan->size(); i += 10)
+    (*f.scan)[i].z = NAN;
+  io::GnssFix nofix;
+  nofix.stamp = 10.4;
+  nofix.status = io::GnssStatus::NoFix;
+  f.gnss = nofix;
+  r = mapper.process(f);
+  EXPECT_FALSE(r.fallback) << r.fallback_reason;
+  EXPECT_EQ(r.penalties, 0u); // no fix, no penalty
+  EXPECT_NEAR(
+      (mapper.trajectory().back().pose.translation() - moved.translation()).norm(),
+      0.0,
+      0.05);
+
+  // Out-of-order stamp: skipped, no pose added.
+  const std::size_t poses = mapper.trajectory().size();
+  f.stamp = 10.0;
+  r = mapper.process(f);
+  EXPECT_TRUE(r.skipped);
+  EXPECT_NE(r.fallback_reason.find("not after"), std::string::npos);
+  EXPECT_EQ(mapper.trajectory().size(), poses);
+
+  // The map is still valid: finite points, epsilon apart.
+  const auto map = mapper.mapPoints();
+  for (const auto& p : *map)
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+  EXPECT_EQ(mapper.skipped(), 1u);
+  EXPECT_EQ(mapper.fallbacks(), 3u);
+}
+
+TEST(Mapper, DivergenceFallsBackAndDoesNotCorruptTheMap)
+{
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::PenaltyGnss;
+  io::Extrinsics ex;
+  mp::Mapper mapper(config, ex);
+  io::Frame f;
+  f.stamp = 1.0;
+  f.scan = boxScan(Eigen::Isometry3d::Identity());
+  io::GnssFix fix;
+  fix.stamp = 1.0;
+  fix.covariance = Eigen::Matrix3d::Identity() * 1e-4;
+  f.gnss = fix;
+  mapper.process(f);
+  const std::size_t size0 = mapper.mapSize();
+  // A confident fix 20 m away from where the scan fits (a multipath jump): the gate
+  // drops it, so no penalty and no GNSS increment; the scan registers in place and
+  // adds almost nothing to the map.
+  f.stamp = 1.1;
+  fix.stamp = 1.1;
+  fix.position_enu = Eigen::Vector3d(20, 0, 0);
+  f.gnss = fix;
+  const auto r = mapper.process(f);
+  EXPECT_EQ(r.penalties, 0u);
+  EXPECT_LT(mapper.trajectory().back().pose.translation().norm(), 0.1);
+  EXPECT_LE(mapper.mapSize(), size0 + size0 / 100);
+}
+
+TEST(HeadingOffset, RecoversOffsetInjectedIntoRealKittiOxts)
+{
+  const std::string dir
+      = std::string(PPI_SHARED_DATA_DIR) + "/kitti_raw_2011_09_26_drive_0001_oxts";
+  if (!fs::exists(dir))
+    GTEST_SKIP() << dir << " not found";
+  const auto ds = io::KittiRawDataset::open(dir);
+  ASSERT_EQ(ds->gnss().size(), 108u);
+  for (const double inject_deg : {-17.0, 12.0}) {
+    std::vector<io::ImuSample> imu = ds->imu();
+    const Eigen::Quaterniond off(
+        Eigen::AngleAxisd(inject_deg * M_PI / 180, Eigen::Vector3d::UnitZ()));
+    for (auto& s : imu)
+      s.orientation = off * s.orientation;
+    mp::MapperConfig config;
+    const auto est = mp::estimateHeadingOffset(ds->gnss(), imu, config);
+    ASSERT_TRUE(est.has_value());
+    std::cout << "KITTI OXTS: injected " << inject_deg << " deg, estimated "
+              << *est * 180 / M_PI << " deg\n";
+    EXPECT_NEAR(*est * 180 / M_PI, inject_deg, 1.0);
+  }
+}
+
+TEST(RealData, Kitti360BaselineWithConstantVelocityPrior)
+{
+  const std::string dir = std::string(PPI_SHARED_DATA_DIR) + "/kitti360_0000_3000-3029";
+  if (!fs::exists(dir))
+    GTEST_SKIP() << dir << " not found";
+  const auto ds = io::openDataset(dir);
+  ASSERT_EQ(ds->size(), 30u);
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Baseline;
+  config.epsilon = 0.1;
+  config.min_range = 3.0;
+  mp::Mapper mapper(config, ds->info().extrinsics);
+  mp::MapperConfig stack_config = config;
+  stack_config.mode = mp::MapperMode::Prior; // no GNSS/IMU: every scan at the prior
+  mp::Mapper stacked(stack_config, ds->info().extrinsics);
+  for (std::size_t i = 0; i < ds->size(); ++i) {
+    const auto f = ds->frame(i);
+    mapper.process(f);
+    stacked.process(f);
+  }
+  EXPECT_EQ(mapper.fallbacks(), 0u);
+  const auto& T = mapper.trajectory();
+  for (std::size_t i = 1; i < T.size(); ++i) {
+    const double d = (T[i - 1].pose.inverse() * T[i].pose).translation().norm();
+    EXPECT_GE(d, 0.3) << "scan " << i;
+    EXPECT_LE(d, 1.5) << "scan " << i;
+  }
+  const double crisp = ppi_test::meanPlaneThickness(mapper.mapPoints(), 0.5);
+  const double blur = ppi_test::meanPlaneThickness(stacked.mapPoints(), 0.5);
+  std::cout << "KITTI-360 plane thickness: mapped " << crisp << " m, stacked " << blur
+            << " m\n";
+  EXPECT_LT(crisp, 0.8 * blur);
+}
+
+} // namespace
