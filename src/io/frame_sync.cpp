@@ -70,6 +70,58 @@ nearestFix(const std::vector<GnssFix>& fixes, double stamp, double max_dt)
   return *best;
 }
 
+std::optional<GnssFix>
+interpolateFix(const std::vector<GnssFix>& fixes,
+               double stamp,
+               double max_gap,
+               double max_extrapolation)
+{
+  auto hi = std::lower_bound(fixes.begin(),
+                             fixes.end(),
+                             stamp,
+                             [](const GnssFix& f, double t) { return f.stamp < t; });
+  // Nearest valid fix on each side.
+  auto after = hi;
+  while (after != fixes.end() && after->status == GnssStatus::NoFix)
+    ++after;
+  auto before = hi;
+  bool have_before = false;
+  while (before != fixes.begin()) {
+    --before;
+    if (before->status != GnssStatus::NoFix) {
+      have_before = true;
+      break;
+    }
+  }
+  if (after != fixes.end() && after->stamp == stamp)
+    return *after;
+  if (have_before && after != fixes.end() && stamp - before->stamp <= max_gap
+      && after->stamp - stamp <= max_gap) {
+    const double u = (stamp - before->stamp) / (after->stamp - before->stamp);
+    GnssFix out = *before;
+    out.stamp = stamp;
+    out.position_enu = (1.0 - u) * before->position_enu + u * after->position_enu;
+    out.covariance = (1.0 - u) * before->covariance + u * after->covariance;
+    out.status = static_cast<int>(before->status) < static_cast<int>(after->status)
+                     ? before->status
+                     : after->status;
+    if (before->lat_lon_alt && after->lat_lon_alt)
+      out.lat_lon_alt = (1.0 - u) * *before->lat_lon_alt + u * *after->lat_lon_alt;
+    return out;
+  }
+  const GnssFix* best = nullptr;
+  double best_dt = max_extrapolation;
+  if (have_before && stamp - before->stamp <= best_dt) {
+    best = &*before;
+    best_dt = stamp - before->stamp;
+  }
+  if (after != fixes.end() && after->stamp - stamp <= best_dt)
+    best = &*after;
+  if (!best)
+    return std::nullopt;
+  return *best;
+}
+
 std::optional<ImuSample>
 interpolateImu(const std::vector<ImuSample>& samples, double stamp, double max_gap)
 {

@@ -214,7 +214,7 @@ NativeDataset::frame(std::size_t i) const
   f.stamp = scan_stamps_[i];
   f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
   loadScanPcd(scan_files_[i], *f.scan, f.point_time);
-  f.gnss = nearestFix(gnss_, f.stamp);
+  f.gnss = interpolateFix(gnss_, f.stamp);
   f.imu = interpolateImu(imu_, f.stamp);
   return f;
 }

@@ -222,7 +222,7 @@ RosbagDataset::frame(std::size_t i) const
       throw std::runtime_error(im.path + ": scan " + std::to_string(i)
                                + " vanished from the bag");
   }
-  f.gnss = nearestFix(gnss_, f.stamp);
+  f.gnss = interpolateFix(gnss_, f.stamp);
   f.imu = interpolateImu(imu_, f.stamp);
   return f;
 }

@@ -50,7 +50,7 @@ loadFrame(std::size_t index,
   f.stamp = stamp;
   f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
   loadScanFile(file, *f.scan, f.point_time);
-  f.gnss = nearestFix(gnss, stamp);
+  f.gnss = interpolateFix(gnss, stamp);
   f.imu = interpolateImu(imu, stamp);
   return f;
 }

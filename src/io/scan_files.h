@@ -18,7 +18,7 @@ namespace detail {
  * Throws std::runtime_error naming `dir` when both kinds are present (ambiguous). */
 std::vector<std::string> listScanFiles(const std::string& dir);
 
-/** \brief Loads scan `file` and synchronises GNSS (nearestFix) and IMU
+/** \brief Loads scan `file` and synchronises GNSS (interpolateFix) and IMU
  * (interpolateImu) to `stamp`. */
 Frame loadFrame(std::size_t index,
                 double stamp,

@@ -196,12 +196,12 @@ TEST(NativeDataset, RoundTripIsIdentical)
   ASSERT_TRUE(f0.imu);
   EXPECT_TRUE(f0.imu->orientation.isApprox(expected.imu[0].orientation));
 
-  // Scan 1 at 100.1: the nearest valid fix is at 100.0 (100.2 is NoFix, skipped).
+  // Scan 1 at 100.1: 100.2 is NoFix, so the valid fixes around it (100.0, 100.4) are
+  // 0.3 s apart, too far to interpolate, and 100.0 alone is too old: no fix.
   const Frame f1 = ds->frame(1);
   EXPECT_EQ(f1.scan->size(), 20u);
   EXPECT_TRUE(f1.point_time.empty());
-  ASSERT_TRUE(f1.gnss);
-  EXPECT_EQ(f1.gnss->stamp, 100.0);
+  EXPECT_FALSE(f1.gnss);
   ASSERT_TRUE(f1.imu);
   EXPECT_NEAR(Eigen::AngleAxisd(f1.imu->orientation).angle(), 0.05, 1e-9);
 
