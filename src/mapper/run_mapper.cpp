@@ -155,8 +155,12 @@ writeMapperOutputs(const Mapper& mapper,
   summary.trajectory_path = (fs::path(out_dir) / "trajectory.tum").string();
   summary.scans_csv_path = (fs::path(out_dir) / "scans.csv").string();
   summary.summary_path = (fs::path(out_dir) / "summary.txt").string();
-  if (write_map)
+  // An empty map (e.g. stopped before the first scan) has no map.pcd: PCD cannot
+  // hold zero points for pcl_viewer; summary.txt says 0 points.
+  if (write_map && mapper.mapSize() > 0)
     io::savePcdBinary(summary.map_path, *mapper.mapCloud());
+  else
+    summary.map_path.clear();
   io::writeTum(summary.trajectory_path, mapper.trajectory());
 
   std::ostringstream csv;

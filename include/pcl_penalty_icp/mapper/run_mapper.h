@@ -57,12 +57,13 @@ struct RunSummary
 };
 
 /** \brief Maps `dataset` and writes into `out_dir` (created), each atomically:
- * map.pcd (binary, x y z normal curvature), trajectory.tum (T_map_scan, TUM/evo),
- * scans.csv (one row per processed scan: index, stamp, points in scan, points in cut
- * map, map size, ICP iterations, residual, time per stage, fallback flag and reason),
- * summary.txt. On SIGINT or `stop` it stops after the current scan and still writes
- * everything mapped so far (summary.interrupted). Throws std::runtime_error for I/O
- * errors (reading a frame or writing a file) naming the file. */
+ * map.pcd (binary, x y z normal curvature; not written for an empty map),
+ * trajectory.tum (T_map_scan, TUM/evo), scans.csv (one row per processed scan: index,
+ * stamp, points in scan, points in cut map, map size, ICP iterations, residual, time
+ * per stage, fallback flag and reason), summary.txt. On SIGINT or `stop` it stops after
+ * the current scan and still writes everything mapped so far (summary.interrupted).
+ * Throws std::runtime_error for I/O errors (reading a frame or writing a file) naming
+ * the file. */
 RunSummary runMapper(const io::Dataset& dataset,
                      const MapperConfig& config,
                      const std::string& out_dir,
