@@ -9,5 +9,6 @@ bash "$here/scripts/install_deps.sh"
 JOBS=${JOBS:-$(nproc)} bash "$here/scripts/build.sh"
 out=${OUT:-$here/out/mini}
 mkdir -p "$out"
-"${BUILD_DIR:-$here/build}/examples/penalty_mapper" --out "$out" "$@"
+# One simulated scan in 4 keeps the demo to a few minutes on 2 cores (--every 1 maps all).
+"${BUILD_DIR:-$here/build}/examples/penalty_mapper" --out "$out" --every 4 "$@"
 echo "main job done: open the map with  pcl_viewer $out/map.pcd"
