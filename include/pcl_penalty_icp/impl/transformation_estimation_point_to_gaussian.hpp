@@ -58,8 +58,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   for (const Pair& pr : pairs) {
     if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size())
       continue;
-    if (weights_ && static_cast<std::size_t>(pr.src) < weights_->size() &&
-        !((*weights_)[pr.src] > 0.0f))
+    if (weights_ && static_cast<std::size_t>(pr.src) < weights_->size()
+        && !((*weights_)[pr.src] > 0.0f))
       continue; // points that do not contribute do not move the centre
     const Eigen::Vector3d p = srcPoint(pr.src);
     if (p.allFinite()) {
