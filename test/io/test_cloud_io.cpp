@@ -3,6 +3,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,11 +19,7 @@ namespace {
 fs::path
 freshDir(const std::string& name)
 {
-  const fs::path dir
-      = fs::temp_directory_path()
-        / ("ppi_cloud_" + name + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
-  return dir;
+  return ppi_test::freshTempDir("cloud", name);
 }
 
 pcl::PointCloud<pcl::PointXYZINormal>

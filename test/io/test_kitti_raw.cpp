@@ -1,6 +1,8 @@
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/kitti_raw_dataset.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +14,8 @@ namespace fs = std::filesystem;
 using namespace pcl_penalty_icp::io;
 
 namespace {
+
+using ppi_test::errorOf;
 
 const fs::path kDrive0001
     = fs::path(PPI_SHARED_DATA_DIR) / "kitti_raw_2011_09_26_drive_0001_oxts";
@@ -29,22 +33,7 @@ const char* kRecord
 fs::path
 freshDir(const std::string& name)
 {
-  const fs::path dir
-      = fs::temp_directory_path()
-        / ("ppi_kitti_" + name + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string
-errorOf(const std::function<void()>& f)
-{
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
+  return ppi_test::freshTempDir("kitti", name);
 }
 
 /// A small synthetic drive: n OXTS records moving north 1 m per record, n scans.

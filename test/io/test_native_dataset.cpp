@@ -1,6 +1,8 @@
 #include <pcl_penalty_icp/io/enu.h>
 #include <pcl_penalty_icp/io/native_dataset.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +14,8 @@ namespace fs = std::filesystem;
 using namespace pcl_penalty_icp::io;
 
 namespace {
+
+using ppi_test::errorOf;
 
 fs::path
 freshDir(const std::string& name)
@@ -110,18 +114,6 @@ replaceLine(const fs::path& file, int content_row, const std::string& text)
       ++row;
     out << ((row == content_row && !l.empty() && l[0] != '#') ? text : l) << "\n";
   }
-}
-
-template <typename F>
-std::string
-errorOf(F&& f)
-{
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
 }
 
 } // namespace

@@ -2,6 +2,8 @@
 #include <pcl_penalty_icp/io/native_dataset.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,27 +16,14 @@ using namespace pcl_penalty_icp::io;
 
 namespace {
 
+using ppi_test::errorOf;
+
 const fs::path kData(PPI_SHARED_DATA_DIR);
 
 fs::path
 freshDir(const std::string& name)
 {
-  const fs::path dir
-      = fs::temp_directory_path()
-        / ("ppi_open_" + name + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string
-errorOf(const std::function<void()>& f)
-{
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
+  return ppi_test::freshTempDir("open", name);
 }
 
 pcl::PointCloud<pcl::PointXYZI>

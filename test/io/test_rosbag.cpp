@@ -6,6 +6,8 @@
 #include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -19,25 +21,12 @@ using namespace pcl_penalty_icp::io;
 
 namespace {
 
+using ppi_test::errorOf;
+
 fs::path
 freshDir(const std::string& name)
 {
-  const fs::path dir
-      = fs::temp_directory_path()
-        / ("ppi_bag_" + name + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string
-errorOf(const std::function<void()>& f)
-{
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
+  return ppi_test::freshTempDir("bag", name);
 }
 
 const double kT0 = 1600000000.0;

@@ -1,6 +1,8 @@
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/scan_folder_dataset.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,28 +16,15 @@ using namespace pcl_penalty_icp::io;
 
 namespace {
 
+using ppi_test::errorOf;
+
 const fs::path kKitti360 = fs::path(PPI_SHARED_DATA_DIR) / "kitti360_0000_3000-3029"
                            / "velodyne_points" / "data";
 
 fs::path
 freshDir(const std::string& name)
 {
-  const fs::path dir
-      = fs::temp_directory_path()
-        / ("ppi_folder_" + name + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string
-errorOf(const std::function<void()>& f)
-{
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
+  return ppi_test::freshTempDir("folder", name);
 }
 
 pcl::PointCloud<pcl::PointXYZI>

@@ -1,5 +1,7 @@
 #include <pcl_penalty_icp/io/trajectory_io.h>
 
+#include "io_test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,14 +15,12 @@ using namespace pcl_penalty_icp::io;
 
 namespace {
 
+using ppi_test::errorOf;
+
 fs::path
 freshDir(const std::string& name)
 {
-  const fs::path dir
-      = fs::temp_directory_path()
-        / ("ppi_traj_" + name + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
-  return dir;
+  return ppi_test::freshTempDir("traj", name);
 }
 
 std::vector<StampedPose>
@@ -43,17 +43,6 @@ void
 writeText(const fs::path& p, const std::string& text)
 {
   std::ofstream(p) << text;
-}
-
-std::string
-errorOf(const std::function<void()>& f)
-{
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "<no exception>";
 }
 
 } // namespace
