@@ -234,6 +234,8 @@ protected:
   CostMode mode_ = CostMode::PointToPlane;
   double scale_ = 0.0;
   double effective_scale_ = 0.0;
+  double median_l1_ = 0.0;                  ///< of median_l1_source_
+  PointGaussiansConstPtr median_l1_source_; ///< Gaussians median_l1_ belongs to
   RobustKernel kernel_;
   pcl::shared_ptr<const std::vector<float>> source_weights_;
   std::size_t min_target_points_ = 10;

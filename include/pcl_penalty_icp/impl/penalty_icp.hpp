@@ -114,9 +114,14 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
 {
   effective_scale_ = scale_;
   if (!(effective_scale_ > 0.0)) {
-    const double l1
-        = target_gaussians_ ? medianSmallestEigenvalue(*target_gaussians_) : 0.0;
-    effective_scale_ = l1 > 0.0 ? 1.0 / l1 : 1.0 / (0.03 * 0.03);
+    // The median is O(n) over the target: compute it once per set of Gaussians, not
+    // per align (the mapper re-aligns against the same cut map many times).
+    if (target_gaussians_ != median_l1_source_) {
+      median_l1_
+          = target_gaussians_ ? medianSmallestEigenvalue(*target_gaussians_) : 0.0;
+      median_l1_source_ = target_gaussians_;
+    }
+    effective_scale_ = median_l1_ > 0.0 ? 1.0 / median_l1_ : 1.0 / (0.03 * 0.03);
   }
   if (!estimator_ || transformation_estimation_ != estimator_)
     return; // the caller replaced the estimator: nothing of ours to configure
