@@ -7,6 +7,7 @@ add_library(pcl_penalty_icp_mapper
   prior.cpp
   scan_filter.cpp
   local_map.cpp
+  cut_map_tree.cpp
   cut_map.cpp
   mapper.cpp
   run_mapper.cpp

@@ -23,11 +23,11 @@ CutMap::update(LocalMap& map, const Eigen::Vector3d& sensor, bool force)
     return false;
   auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   map.gatherTarget(sensor, radius_, *cloud, refs_);
-  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+  auto tree = pcl::make_shared<CutMapTree>();
   auto gaussians = pcl::make_shared<PointGaussians>();
   if (!cloud->empty()) {
     tree->setInputCloud(cloud);
-    map.updateGaussians(*cloud, *tree, refs_, *gaussians);
+    map.updateGaussians(*cloud, *tree, refs_, sensor, radius_, *gaussians);
   }
   cloud_ = cloud;
   tree_ = tree;

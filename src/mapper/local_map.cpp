@@ -2,8 +2,11 @@
 
 #include <pcl/common/centroid.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pcl_penalty_icp {
 namespace mapper {
@@ -22,8 +25,6 @@ mix(std::uint64_t x)
   return x;
 }
 
-constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-
 template <typename T>
 void
 reserveGently(std::vector<T>& v, std::size_t extra)
@@ -41,6 +42,12 @@ cellOf(const Eigen::Vector3f& p, double size)
                          static_cast<int>(std::floor(p.z() / size)));
 }
 
+std::uint64_t
+keyOf(const Eigen::Vector3i& c)
+{
+  return voxelKey(c.x(), c.y(), c.z());
+}
+
 } // namespace
 
 std::uint64_t
@@ -53,72 +60,153 @@ voxelKey(std::int64_t ix, std::int64_t iy, std::int64_t iz)
 }
 
 std::uint32_t
-VoxelHashMap::find(std::uint64_t key) const
+VoxelHashMap::tagOf(std::uint64_t key)
 {
-  if (keys_.empty())
-    return kNone;
-  for (std::uint64_t i = mix(key) & mask_;; i = (i + 1) & mask_) {
-    if (keys_[i] == key)
-      return values_[i];
-    if (keys_[i] == kEmpty)
-      return kNone;
-  }
-}
-
-void
-VoxelHashMap::set(std::uint64_t key, std::uint32_t value)
-{
-  if ((size_ + 1) * 100 > keys_.size() * 85)
-    grow();
-  for (std::uint64_t i = mix(key) & mask_;; i = (i + 1) & mask_) {
-    if (keys_[i] == key) {
-      values_[i] = value;
-      return;
-    }
-    if (keys_[i] == kEmpty) {
-      keys_[i] = key;
-      values_[i] = value;
-      ++size_;
-      return;
-    }
-  }
+  return static_cast<std::uint32_t>(mix(key) >> 32);
 }
 
 void
 VoxelHashMap::grow()
 {
-  const std::size_t n = keys_.empty() ? 1024 : keys_.size() * 2;
-  std::vector<std::uint64_t> old_keys(n, kEmpty);
-  std::vector<std::uint32_t> old_values(n, kNone);
-  old_keys.swap(keys_);
-  old_values.swap(values_);
+  const std::size_t n = slots_.empty() ? 1024 : slots_.size() * 2;
+  std::vector<std::uint64_t> old(n, kEmptySlot);
+  old.swap(slots_);
   mask_ = n - 1;
-  size_ = 0;
-  for (std::size_t i = 0; i < old_keys.size(); ++i)
-    if (old_keys[i] != kEmpty)
-      set(old_keys[i], old_values[i]);
+  shift_ = 32;
+  while ((std::size_t(1) << (32 - shift_)) < n)
+    --shift_;
+  for (const std::uint64_t s : old) {
+    if (s == kEmptySlot)
+      continue;
+    std::size_t i = static_cast<std::uint32_t>(s >> 32) >> shift_;
+    while (slots_[i] != kEmptySlot)
+      i = (i + 1) & mask_;
+    slots_[i] = s;
+  }
+}
+
+void
+TargetPoint::setGaussian(const PointGaussian& g, bool final)
+{
+  point_and_final_ = point() | (final ? kFinalBit : 0u);
+  if (!g.valid || !g.eigenvalues.allFinite() || !(g.eigenvalues.minCoeff() > 0.f)) {
+    std::fill(eigenvalues_, eigenvalues_ + 3, 0.f);
+    std::fill(quaternion_, quaternion_ + 4, std::int16_t(0));
+    return;
+  }
+  Eigen::Matrix3f R = g.eigenvectors;
+  if (R.determinant() < 0.f)
+    R.col(2) = -R.col(2); // a Gaussian does not depend on the eigenvectors' signs
+  Eigen::Quaternionf q(R);
+  q.normalize();
+  if (q.w() < 0.f)
+    q.coeffs() = -q.coeffs();
+  for (int i = 0; i < 4; ++i)
+    quaternion_[i] = static_cast<std::int16_t>(std::lround(q.coeffs()[i] * 32767.f));
+  for (int i = 0; i < 3; ++i)
+    eigenvalues_[i] = g.eigenvalues[i];
+}
+
+PointGaussian
+TargetPoint::gaussian() const
+{
+  PointGaussian g;
+  if (!valid())
+    return g;
+  Eigen::Quaternionf q(quaternion_[3], quaternion_[0], quaternion_[1], quaternion_[2]);
+  q.normalize();
+  g.eigenvectors = q.toRotationMatrix();
+  g.eigenvalues = Eigen::Vector3f(eigenvalues_[0], eigenvalues_[1], eigenvalues_[2]);
+  g.valid = true;
+  return g;
+}
+
+Eigen::Vector3f
+TargetPoint::normal() const
+{
+  // First column of the rotation matrix of q = (x, y, z, w).
+  Eigen::Quaternionf q(quaternion_[3], quaternion_[0], quaternion_[1], quaternion_[2]);
+  q.normalize();
+  Eigen::Vector3f n(1.f - 2.f * (q.y() * q.y() + q.z() * q.z()),
+                    2.f * (q.x() * q.y() + q.z() * q.w()),
+                    2.f * (q.x() * q.z() - q.y() * q.w()));
+  return n.z() < 0.f ? Eigen::Vector3f(-n) : n;
 }
 
 LocalMap::LocalMap(const MapperConfig& config)
 : epsilon_(config.epsilon)
 , target_leaf_(config.target_leaf)
 , tile_size_(config.tile_size)
+, touch_size_(2.0 * std::max(config.gaussian_radius, config.target_leaf))
 {
   gaussian_params_.k_neighbours = config.gaussian_k;
   gaussian_params_.radius = config.gaussian_radius;
   gaussian_params_.min_neighbours = config.gaussian_min_neighbours;
 }
 
+std::uint64_t
+LocalMap::targetKey(const Eigen::Vector3f& p) const
+{
+  return keyOf(cellOf(p, target_leaf_));
+}
+
+void
+LocalMap::touch(const Eigen::Vector3f& p)
+{
+  const Eigen::Vector3i c = cellOf(p, touch_size_);
+  const std::uint64_t key = keyOf(c);
+  const auto key_of = [this](std::uint32_t i) { return keyOf(touched_[i].coord); };
+  const std::uint32_t i = touched_index_.find(key, key_of);
+  if (i != VoxelHashMap::kNone) {
+    ++touched_[i].count;
+    return;
+  }
+  reserveGently(touched_, 1);
+  touched_.push_back({c, 1u});
+  touched_index_.set(key, static_cast<std::uint32_t>(touched_.size() - 1), key_of);
+}
+
+std::uint32_t
+LocalMap::touched(const Eigen::Vector3f& p) const
+{
+  // Cells are twice the Gaussian radius: the ball touches at most two per axis, the
+  // point's own and the neighbour on the side of the nearer face.
+  const Eigen::Vector3i c = cellOf(p, touch_size_);
+  Eigen::Vector3i lo = c;
+  for (int a = 0; a < 3; ++a)
+    if (p[a] / touch_size_ - c[a] < 0.5)
+      --lo[a];
+  const auto key_of = [this](std::uint32_t i) { return keyOf(touched_[i].coord); };
+  std::uint32_t sum = 0;
+  for (int dx = 0; dx <= 1; ++dx)
+    for (int dy = 0; dy <= 1; ++dy)
+      for (int dz = 0; dz <= 1; ++dz) {
+        const std::uint32_t i = touched_index_.find(
+            voxelKey(lo.x() + dx, lo.y() + dy, lo.z() + dz), key_of);
+        if (i != VoxelHashMap::kNone)
+          sum += touched_[i].count;
+      }
+  return sum;
+}
+
 bool
 LocalMap::hasPointWithin(const Eigen::Vector3f& p, float radius) const
 {
-  const Eigen::Vector3i c = cellOf(p, epsilon_);
+  // Map points are chained per target voxel: look in every voxel the ball touches
+  // (one to eight when radius <= target_leaf / 2).
+  const Eigen::Vector3f r = Eigen::Vector3f::Constant(radius);
+  const Eigen::Vector3i lo = cellOf(p - r, target_leaf_);
+  const Eigen::Vector3i hi = cellOf(p + r, target_leaf_);
   const float r2 = radius * radius;
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        std::uint32_t i = cells_.find(voxelKey(c.x() + dx, c.y() + dy, c.z() + dz));
-        for (; i != VoxelHashMap::kNone; i = next_[i])
+  const auto target_of
+      = [this](std::uint32_t t) { return targetKey(xyz_[targets_[t].point()]); };
+  for (int ix = lo.x(); ix <= hi.x(); ++ix)
+    for (int iy = lo.y(); iy <= hi.y(); ++iy)
+      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
+        const std::uint32_t t = target_voxels_.find(voxelKey(ix, iy, iz), target_of);
+        if (t == VoxelHashMap::kNone)
+          continue;
+        for (std::uint32_t i = targets_[t].head_; i != kNoPoint; i = next_[i])
           if ((xyz_[i] - p).squaredNorm() < r2)
             return true;
       }
@@ -129,13 +217,14 @@ std::uint32_t
 LocalMap::tileFor(const Eigen::Vector3f& p)
 {
   const Eigen::Vector3i c = cellOf(p, tile_size_);
-  const std::uint64_t key = voxelKey(c.x(), c.y(), c.z());
-  std::uint32_t t = tile_index_.find(key);
+  const std::uint64_t key = keyOf(c);
+  const auto key_of = [this](std::uint32_t t) { return keyOf(tiles_[t].coord); };
+  std::uint32_t t = tile_index_.find(key, key_of);
   if (t != VoxelHashMap::kNone)
     return t;
   t = static_cast<std::uint32_t>(tiles_.size());
   tiles_.push_back(Tile{{}, c});
-  tile_index_.set(key, t);
+  tile_index_.set(key, t, key_of);
   if (tiles_.size() == 1) {
     tile_min_ = tile_max_ = c;
   } else {
@@ -151,6 +240,8 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
   reserveGently(xyz_, points_map.size());
   reserveGently(next_, points_map.size());
   const float eps = static_cast<float>(epsilon_);
+  const auto target_of
+      = [this](std::uint32_t t) { return targetKey(xyz_[targets_[t].point()]); };
   std::size_t added = 0;
   for (const auto& q : points_map) {
     const Eigen::Vector3f p(q.x, q.y, q.z);
@@ -158,27 +249,26 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
       continue;
     if (hasPointWithin(p, eps))
       continue;
-    const Eigen::Vector3i c = cellOf(p, epsilon_);
-    const std::uint64_t key = voxelKey(c.x(), c.y(), c.z());
     const auto id = static_cast<std::uint32_t>(xyz_.size());
     xyz_.push_back(p);
-    next_.push_back(cells_.find(key));
-    cells_.set(key, id);
     ++added;
-    const Eigen::Vector3i v = cellOf(p, target_leaf_);
-    const std::uint64_t vkey = voxelKey(v.x(), v.y(), v.z());
-    if (target_voxels_.find(vkey) == VoxelHashMap::kNone) {
-      const std::uint32_t t = tileFor(p);
+    const std::uint64_t vkey = targetKey(p);
+    std::uint32_t t = target_voxels_.find(vkey, target_of);
+    if (t == VoxelHashMap::kNone) {
+      // The first point of its voxel: a new registration point.
+      t = static_cast<TargetRef>(targets_.size());
+      reserveGently(targets_, 1);
       TargetPoint tp;
-      tp.x = p.x();
-      tp.y = p.y();
-      tp.z = p.z();
-      tiles_[t].points.push_back(tp);
-      target_voxels_.set(vkey, static_cast<std::uint32_t>(target_refs_.size()));
-      target_refs_.push_back(
-          {t, static_cast<std::uint32_t>(tiles_[t].points.size() - 1)});
-      ++num_targets_;
+      tp.point_and_final_ = id;
+      targets_.push_back(tp);
+      target_voxels_.set(vkey, t, target_of);
+      auto& tile = tiles_[tileFor(p)].targets;
+      reserveGently(tile, 1);
+      tile.push_back(t);
+      touch(p);
     }
+    next_.push_back(targets_[t].head_);
+    targets_[t].head_ = id;
   }
   return added;
 }
@@ -200,14 +290,16 @@ LocalMap::gatherTarget(const Eigen::Vector3d& centre,
     hi = hi.cwiseMin(cellOf(c + Eigen::Vector3f::Constant(radius), tile_size_));
   }
   const double r2 = radius * radius;
+  const auto key_of = [this](std::uint32_t t) { return keyOf(tiles_[t].coord); };
   for (int ix = lo.x(); ix <= hi.x(); ++ix)
     for (int iy = lo.y(); iy <= hi.y(); ++iy)
       for (int iz = lo.z(); iz <= hi.z(); ++iz) {
-        const std::uint32_t t = tile_index_.find(voxelKey(ix, iy, iz));
+        const std::uint32_t t = tile_index_.find(voxelKey(ix, iy, iz), key_of);
         if (t == VoxelHashMap::kNone)
           continue;
+        bool inside = radius <= 0.0;
         if (radius > 0.0) {
-          // Distance from the centre to the tile's box.
+          // Distance from the centre to the tile's box, and to its farthest corner.
           const Eigen::Vector3d bmin = Eigen::Vector3d(ix, iy, iz) * tile_size_;
           const Eigen::Vector3d bmax = bmin + Eigen::Vector3d::Constant(tile_size_);
           const Eigen::Vector3d d = (bmin - centre)
@@ -215,58 +307,70 @@ LocalMap::gatherTarget(const Eigen::Vector3d& centre,
                                         .cwiseMax(Eigen::Vector3d::Zero());
           if (d.squaredNorm() > r2)
             continue;
+          const Eigen::Vector3d f
+              = (bmin - centre).cwiseAbs().cwiseMax((bmax - centre).cwiseAbs());
+          inside = f.squaredNorm() <= r2;
         }
-        const auto& pts = tiles_[t].points;
-        for (std::uint32_t i = 0; i < pts.size(); ++i) {
-          const auto& p = pts[i];
-          if (radius > 0.0
-              && (Eigen::Vector3d(p.x, p.y, p.z) - centre).squaredNorm() > r2)
+        const auto& ids = tiles_[t].targets;
+        for (const TargetRef id : ids) {
+          const Eigen::Vector3f& p = xyz_[targets_[id].point()];
+          if (!inside && (p.cast<double>() - centre).squaredNorm() > r2)
             continue;
           pcl::PointXYZ q;
-          q.x = p.x;
-          q.y = p.y;
-          q.z = p.z;
+          q.getVector3fMap() = p;
           cloud.push_back(q);
-          refs.push_back({t, i});
+          refs.push_back(id);
         }
       }
 }
 
 void
 LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                          const pcl::search::KdTree<pcl::PointXYZ>& tree,
+                          const CutMapTree& tree,
                           const std::vector<TargetRef>& refs,
+                          const Eigen::Vector3d& centre,
+                          double radius,
                           PointGaussians& out)
 {
+  // Points closer than the Gaussian radius to the gathering sphere miss part of
+  // their neighbourhood: computed, but again next time.
+  const double inner = radius - gaussian_params_.radius;
+  const double inner2 = radius > 0.0 && inner > 0.0 ? inner * inner : 0.0;
   out.resize(refs.size());
   const int k = gaussian_params_.k_neighbours;
   const float r2
-      = static_cast<float>(gaussian_params_.radius * gaussian_params_.radius);
+      = gaussian_params_.radius > 0.0 ? std::nextafter(
+            static_cast<float>(gaussian_params_.radius * gaussian_params_.radius),
+            std::numeric_limits<float>::infinity())
+                                      : std::numeric_limits<float>::infinity();
   const auto n = static_cast<std::ptrdiff_t>(refs.size());
 #pragma omp parallel
   {
     pcl::Indices idx;
     std::vector<float> d2;
-    pcl::Indices kept;
 #pragma omp for schedule(dynamic, 256)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
-      TargetPoint& tp = tiles_[refs[i].tile].points[refs[i].index];
-      if (!tp.gaussian_final) {
-        tree.nearestKSearch(cloud[i], k, idx, d2);
-        kept.clear();
-        for (std::size_t j = 0; j < idx.size(); ++j)
-          if (d2[j] <= r2)
-            kept.push_back(idx[j]);
-        if (static_cast<int>(kept.size()) >= gaussian_params_.min_neighbours) {
+      TargetPoint& tp = targets_[refs[i]];
+      const Eigen::Vector3f& p = xyz_[tp.point()];
+      const std::uint32_t around = tp.final() ? 0u : touched(p);
+      if (!tp.final()
+          && (tp.computed_count_ == TargetPoint::kNever
+              || around > tp.computed_count_ + tp.computed_count_ / 4)) {
+        const int found = tree.nearestWithin(cloud[i].getVector3fMap(), k, r2, idx, d2);
+        if (found >= gaussian_params_.min_neighbours) {
           Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
           Eigen::Vector4d mean;
-          pcl::computeMeanAndCovarianceMatrix(cloud, kept, cov, mean);
-          tp.gaussian = gaussianFromCovariance(cov, gaussian_params_);
-          tp.gaussian_final = tp.gaussian.valid && static_cast<int>(kept.size()) >= k;
+          pcl::computeMeanAndCovarianceMatrix(cloud, idx, cov, mean);
+          const PointGaussian g = gaussianFromCovariance(cov, gaussian_params_);
+          tp.setGaussian(g, g.valid && found >= k);
         } else
-          tp.gaussian.valid = false;
+          tp.setGaussian(PointGaussian(), false);
+        const bool cut
+            = radius > 0.0
+              && (inner2 == 0.0 || (p.cast<double>() - centre).squaredNorm() > inner2);
+        tp.computed_count_ = cut ? TargetPoint::kNever : around;
       }
-      out[i] = tp.gaussian;
+      out[i] = tp.gaussian();
     }
   }
 }
@@ -274,13 +378,14 @@ LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
 std::size_t
 LocalMap::memoryBytes() const
 {
-  std::size_t b = xyz_.capacity() * sizeof(Eigen::Vector3f)
-                  + next_.capacity() * sizeof(std::uint32_t) + cells_.memoryBytes()
-                  + target_voxels_.memoryBytes() + tile_index_.memoryBytes()
-                  + target_refs_.capacity() * sizeof(TargetRef)
-                  + tiles_.capacity() * sizeof(Tile);
+  std::size_t b
+      = xyz_.capacity() * sizeof(Eigen::Vector3f)
+        + next_.capacity() * sizeof(std::uint32_t) + target_voxels_.memoryBytes()
+        + tile_index_.memoryBytes() + targets_.capacity() * sizeof(TargetPoint)
+        + tiles_.capacity() * sizeof(Tile) + touched_.capacity() * sizeof(Touched)
+        + touched_index_.memoryBytes();
   for (const auto& t : tiles_)
-    b += t.points.capacity() * sizeof(TargetPoint);
+    b += t.targets.capacity() * sizeof(TargetRef);
   return b;
 }
 
@@ -302,32 +407,31 @@ LocalMap::pointsWithNormals()
   std::vector<TargetRef> refs;
   gatherTarget(Eigen::Vector3d::Zero(), 0.0, *cloud, refs);
   if (!cloud->empty()) {
-    pcl::search::KdTree<pcl::PointXYZ> tree;
+    CutMapTree tree;
     tree.setInputCloud(cloud);
     PointGaussians g;
-    updateGaussians(*cloud, tree, refs, g);
+    updateGaussians(*cloud, tree, refs, Eigen::Vector3d::Zero(), 0.0, g);
   }
   auto out = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
   out->resize(xyz_.size());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < xyz_.size(); ++i) {
     auto& q = (*out)[i];
     q.getVector3fMap() = xyz_[i];
-    q.normal_x = q.normal_y = q.normal_z = q.curvature
-        = std::numeric_limits<float>::quiet_NaN();
-    const Eigen::Vector3i v = cellOf(xyz_[i], target_leaf_);
-    const std::uint32_t r = target_voxels_.find(voxelKey(v.x(), v.y(), v.z()));
-    if (r == VoxelHashMap::kNone)
+    q.normal_x = q.normal_y = q.normal_z = q.curvature = nan;
+  }
+  for (const TargetPoint& tp : targets_) {
+    if (!tp.valid())
       continue;
-    const PointGaussian& g = target(target_refs_[r]).gaussian;
-    if (!g.valid)
-      continue;
-    Eigen::Vector3f n = g.eigenvectors.col(0);
-    if (n.z() < 0.f)
-      n = -n;
-    q.normal_x = n.x();
-    q.normal_y = n.y();
-    q.normal_z = n.z();
-    q.curvature = g.eigenvalues(0) / g.eigenvalues.sum();
+    const Eigen::Vector3f n = tp.normal();
+    const float curvature = tp.curvature();
+    for (std::uint32_t i = tp.head_; i != kNoPoint; i = next_[i]) {
+      auto& q = (*out)[i];
+      q.normal_x = n.x();
+      q.normal_y = n.y();
+      q.normal_z = n.z();
+      q.curvature = curvature;
+    }
   }
   return out;
 }

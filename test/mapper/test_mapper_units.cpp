@@ -5,6 +5,7 @@
 
 #include <pcl_penalty_icp/io/kitti_raw_dataset.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
+#include <pcl_penalty_icp/mapper/cut_map_tree.h>
 #include <pcl_penalty_icp/mapper/mapper.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>
 
@@ -12,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -98,6 +100,68 @@ TEST(LocalMap, EpsilonInsertionAndCut)
                 <= 20.0;
   EXPECT_EQ(cut.size(), expected);
   EXPECT_GT(map.memoryBytes(), map.size() * 16); // at least xyz + chain per point
+}
+
+TEST(LocalMap, CompactGaussianRoundTrip)
+{
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::Matrix3d A;
+    for (int i = 0; i < 9; ++i)
+      A(i / 3, i % 3) = n(rng);
+    const pcl_penalty_icp::PointGaussian g
+        = pcl_penalty_icp::gaussianFromCovariance(A * A.transpose() * 0.01);
+    ASSERT_TRUE(g.valid);
+    mp::TargetPoint tp;
+    tp.setGaussian(g, true);
+    EXPECT_TRUE(tp.final());
+    EXPECT_TRUE(tp.valid());
+    const pcl_penalty_icp::PointGaussian h = tp.gaussian();
+    ASSERT_TRUE(h.valid);
+    EXPECT_LT((h.covariance() - g.covariance()).norm(), 1e-4 * g.covariance().norm());
+    EXPECT_NEAR(std::abs(tp.normal().dot(g.eigenvectors.col(0))), 1.0, 1e-6);
+  }
+  mp::TargetPoint none;
+  none.setGaussian(pcl_penalty_icp::PointGaussian(), false);
+  EXPECT_FALSE(none.valid());
+  EXPECT_FALSE(none.gaussian().valid);
+}
+
+TEST(CutMapTree, MatchesBruteForce)
+{
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-20.f, 20.f);
+  for (int i = 0; i < 5000; ++i)
+    cloud->push_back(pcl::PointXYZ(u(rng), u(rng), 0.1f * u(rng)));
+  cloud->push_back(pcl::PointXYZ(NAN, 0, 0));
+  mp::CutMapTree tree;
+  tree.setInputCloud(cloud);
+  EXPECT_EQ(tree.size(), 5000u);
+  EXPECT_EQ(tree.getInputCloud(), cloud);
+  pcl::Indices idx;
+  std::vector<float> d2;
+  for (int q = 0; q < 200; ++q) {
+    const pcl::PointXYZ p(u(rng), u(rng), u(rng) * 0.2f);
+    std::vector<std::pair<float, int>> all;
+    for (int i = 0; i < 5000; ++i)
+      all.emplace_back(
+          ((*cloud)[i].getVector3fMap() - p.getVector3fMap()).squaredNorm(), i);
+    std::sort(all.begin(), all.end());
+    ASSERT_EQ(tree.nearestKSearch(p, 7, idx, d2), 7);
+    for (int j = 0; j < 7; ++j)
+      EXPECT_FLOAT_EQ(d2[j], all[j].first);
+    EXPECT_EQ(idx[0], all[0].second);
+    const float r = 1.5f;
+    std::size_t within = 0;
+    while (within < all.size() && all[within].first <= r * r)
+      ++within;
+    ASSERT_EQ(tree.radiusSearch(p, r, idx, d2), static_cast<int>(within));
+    EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
+    const int k = tree.nearestWithin(p.getVector3fMap(), 20, r * r, idx, d2);
+    EXPECT_EQ(k, static_cast<int>(std::min<std::size_t>(20, within)));
+  }
 }
 
 pcl::PointCloud<pcl::PointXYZI>::Ptr

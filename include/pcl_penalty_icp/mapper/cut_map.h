@@ -8,8 +8,6 @@
 
 #include <pcl_penalty_icp/mapper/local_map.h>
 
-#include <pcl/search/kdtree.h>
-
 namespace pcl_penalty_icp {
 namespace mapper {
 
@@ -79,7 +77,7 @@ private:
   std::size_t rebuilds_ = 0;
   Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud_;
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree_;
+  CutMapTree::Ptr tree_;
   PointGaussiansPtr gaussians_;
   std::vector<TargetRef> refs_;
 };
