@@ -35,6 +35,7 @@ add_library(pcl_penalty_icp
   src/penalty.cpp
   src/robust_kernel.cpp
   src/normal_equations.cpp
+  src/batch_kd_tree.cpp
   src/target_gaussians.cpp
   src/transformation_estimation_point_to_gaussian.cpp
   src/penalty_icp.cpp)
@@ -47,6 +48,10 @@ target_link_libraries(pcl_penalty_icp PUBLIC
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_penalty_icp PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# src/batch_kd_tree.cpp instantiates a FLANN index, whose (unused) save/load code
+# calls LZ4; Debian's libflann_cpp does not carry that dependency.
+find_library(PPI_LZ4_LIBRARY NAMES lz4 REQUIRED)
+target_link_libraries(pcl_penalty_icp PRIVATE ${PPI_LZ4_LIBRARY})
 target_compile_options(pcl_penalty_icp PRIVATE ${PPI_WARNINGS})
 target_compile_features(pcl_penalty_icp PUBLIC cxx_std_17)
 set_target_properties(pcl_penalty_icp PROPERTIES EXPORT_NAME pcl_penalty_icp)

@@ -8,7 +8,7 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 packages=(
   build-essential cmake pkg-config git
-  libpcl-dev libeigen3-dev libflann-dev libboost-dev
+  libpcl-dev libeigen3-dev libflann-dev liblz4-dev libboost-dev
   libgeographiclib-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   librosbag-dev libsensor-msgs-dev

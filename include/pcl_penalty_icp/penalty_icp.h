@@ -218,12 +218,20 @@ protected:
 
   /** \brief Computes the target Gaussians if the target changed; false on failure. */
   bool prepareTargetGaussians();
+  using BatchTree = BatchKdTree<PointTarget>;
+  /** \brief True when the caller handed over the target search method
+   * (setSearchMethodTarget with force_no_recompute) and it is built on the target:
+   * it is then used for the Gaussians and the correspondences. */
+  bool usesCallerTree() const;
+  /** \brief The batch kd-tree of the target, built once per target. */
+  const typename BatchTree::ConstPtr& prepareBatchTree();
   /** \brief Hands Gaussians, penalties and parameters to the built-in estimator. */
   void configureEstimator();
   /** \brief Fails align(): PCL_ERROR, converged_ = false, output = guess applied. */
   void fail(PointCloudSource& output, const Matrix4& guess, const char* why);
 
   typename Estimator::Ptr estimator_;
+  typename BatchTree::ConstPtr batch_tree_;
   PointGaussiansConstPtr target_gaussians_;
   PointGaussiansConstPtr source_gaussians_;
   bool target_gaussians_dirty_ = true;

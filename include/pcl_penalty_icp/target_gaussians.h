@@ -5,6 +5,8 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/correspondence_estimation_omp.h>
+
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/memory.h>
 #include <pcl/point_cloud.h>
@@ -68,7 +70,15 @@ void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
                            const GaussianEstimationParams& params,
                            PointGaussians& out);
 
-/** \brief Same, building its own KdTreeFLANN. */
+/** \brief Same with a BatchKdTree built on `cloud`: one FLANN call per block of
+ * points instead of one per point (same neighbourhoods, ~2x faster for k = 20). */
+template <typename PointT>
+void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
+                           const BatchKdTree<PointT>& tree,
+                           const GaussianEstimationParams& params,
+                           PointGaussians& out);
+
+/** \brief Same, building its own BatchKdTree. */
 template <typename PointT>
 void computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
                            const GaussianEstimationParams& params,

@@ -48,6 +48,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setInputTarget(
   target_gaussians_dirty_ = true;
   target_gaussians_supplied_ = false;
   target_gaussians_.reset();
+  batch_tree_.reset();
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -98,14 +99,30 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareTargetGau
       && target_gaussians_->size() == target_->size())
     return true;
   auto g = pcl::make_shared<PointGaussians>();
-  // The target tree Registration::initCompute built for the correspondence search.
-  if (tree_ && tree_->getInputCloud() == target_)
+  if (usesCallerTree())
     computePointGaussians(*target_, *tree_, gaussian_params_, *g);
   else
-    computePointGaussians<PointTarget>(target_, gaussian_params_, *g);
+    computePointGaussians(*target_, *prepareBatchTree(), gaussian_params_, *g);
   target_gaussians_ = g;
   target_gaussians_dirty_ = false;
   return true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+bool
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::usesCallerTree() const
+{
+  return this->force_no_recompute_ && tree_ && tree_->getInputCloud() == target_;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+const typename PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::
+    BatchTree::ConstPtr&
+    PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareBatchTree()
+{
+  if (!batch_tree_ || batch_tree_->getInputCloud() != target_)
+    batch_tree_ = pcl::make_shared<const BatchTree>(target_);
+  return batch_tree_;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -203,9 +220,15 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     pcl::toPCLPointCloud2(*target_, *target_blob);
 
   correspondence_estimation_->setInputTarget(target_);
-  // Reuse the target tree Registration::initCompute built (one build per target).
+  // Reuse the target tree Registration::initCompute built (one build per target);
+  // our own estimator queries the batch tree instead unless the caller handed over
+  // the search method (setSearchMethodTarget with force_no_recompute).
   if (tree_ && tree_->getInputCloud() == target_)
     correspondence_estimation_->setSearchMethodTarget(tree_, true);
+  if (auto omp = std::dynamic_pointer_cast<
+          CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>(
+          correspondence_estimation_))
+    omp->setBatchTree(usesCallerTree() ? nullptr : prepareBatchTree());
   if (correspondence_estimation_->requiresTargetNormals())
     correspondence_estimation_->setTargetNormals(target_blob);
   for (auto& rej : correspondence_rejectors_) {

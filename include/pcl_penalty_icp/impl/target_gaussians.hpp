@@ -6,6 +6,50 @@
 
 namespace pcl_penalty_icp {
 
+namespace detail {
+
+/** \brief The Gaussian of `p` from its neighbours (cloud indices `nn`, squared
+ * distances `d2`, closest first; `found` of them), or an invalid one. */
+template <typename PointT, typename Index>
+PointGaussian
+gaussianFromNeighbours(const pcl::PointCloud<PointT>& cloud,
+                       const PointT& p,
+                       const Index* nn,
+                       const float* d2,
+                       int found,
+                       const GaussianEstimationParams& params)
+{
+  const double r2 = params.radius > 0.0 ? params.radius * params.radius : 0.0;
+  // Accumulate in double around the query point (numerically stable).
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
+  int used = 0;
+  const Eigen::Vector3d origin(p.x, p.y, p.z);
+  for (int j = 0; j < found; ++j) {
+    if (r2 > 0.0 && d2[j] > r2)
+      break; // sorted by distance
+    const PointT& q = cloud[nn[j]];
+    const Eigen::Vector3d d = Eigen::Vector3d(q.x, q.y, q.z) - origin;
+    sum += d;
+    sum2 += d * d.transpose();
+    ++used;
+  }
+  if (used < params.min_neighbours)
+    return PointGaussian();
+  const Eigen::Vector3d mean = sum / used;
+  const Eigen::Matrix3d cov = sum2 / used - mean * mean.transpose();
+  return gaussianFromCovariance(cov, params);
+}
+
+template <typename PointT>
+bool
+isFinitePoint(const PointT& p)
+{
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+} // namespace detail
+
 template <typename PointT, typename SearchT>
 void
 computePointGaussians(const pcl::PointCloud<PointT>& cloud,
@@ -15,7 +59,6 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
 {
   out.assign(cloud.size(), PointGaussian());
   const int k = std::max(params.k_neighbours, 1);
-  const double r2 = params.radius > 0.0 ? params.radius * params.radius : 0.0;
   const auto n = static_cast<std::ptrdiff_t>(cloud.size());
 #pragma omp parallel
   {
@@ -24,30 +67,51 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
 #pragma omp for schedule(dynamic, 256)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const PointT& p = cloud[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      if (!detail::isFinitePoint(p))
         continue;
       const int found = tree.nearestKSearch(p, k, nn, d2);
-      if (found <= 0)
-        continue;
-      // Accumulate in double around the query point (numerically stable).
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
-      int used = 0;
-      const Eigen::Vector3d origin(p.x, p.y, p.z);
-      for (int j = 0; j < found; ++j) {
-        if (r2 > 0.0 && d2[j] > r2)
-          break; // sorted by distance
-        const PointT& q = cloud[nn[j]];
-        const Eigen::Vector3d d = Eigen::Vector3d(q.x, q.y, q.z) - origin;
-        sum += d;
-        sum2 += d * d.transpose();
-        ++used;
+      if (found > 0)
+        out[i] = detail::gaussianFromNeighbours(
+            cloud, p, nn.data(), d2.data(), found, params);
+    }
+  }
+}
+
+template <typename PointT>
+void
+computePointGaussians(const pcl::PointCloud<PointT>& cloud,
+                      const BatchKdTree<PointT>& tree,
+                      const GaussianEstimationParams& params,
+                      PointGaussians& out)
+{
+  out.assign(cloud.size(), PointGaussian());
+  const int k = std::max(params.k_neighbours, 1);
+  const auto n = static_cast<std::ptrdiff_t>(cloud.size());
+  const std::ptrdiff_t block = 128;
+#pragma omp parallel
+  {
+    std::vector<float> xyz;
+    std::vector<std::ptrdiff_t> row;
+    std::vector<std::size_t> nn;
+    std::vector<float> d2;
+#pragma omp for schedule(dynamic, 1)
+    for (std::ptrdiff_t b = 0; b < n; b += block) {
+      xyz.clear();
+      row.clear();
+      for (std::ptrdiff_t i = b; i < std::min(n, b + block); ++i) {
+        const PointT& p = cloud[i];
+        if (!detail::isFinitePoint(p))
+          continue;
+        xyz.insert(xyz.end(), {p.x, p.y, p.z});
+        row.push_back(i);
       }
-      if (used < params.min_neighbours)
-        continue;
-      const Eigen::Vector3d mean = sum / used;
-      const Eigen::Matrix3d cov = sum2 / used - mean * mean.transpose();
-      out[i] = gaussianFromCovariance(cov, params);
+      nn.resize(row.size() * k);
+      d2.resize(row.size() * k);
+      tree.knnSearch(xyz.data(), row.size(), k, nn.data(), d2.data());
+      const int found = static_cast<int>(std::min<std::size_t>(k, tree.size()));
+      for (std::size_t r = 0; r < row.size(); ++r)
+        out[row[r]] = detail::gaussianFromNeighbours(
+            cloud, cloud[row[r]], nn.data() + r * k, d2.data() + r * k, found, params);
     }
   }
 }
@@ -61,8 +125,7 @@ computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
   out.clear();
   if (!cloud || cloud->empty())
     return;
-  pcl::KdTreeFLANN<PointT> tree;
-  tree.setInputCloud(cloud);
+  const BatchKdTree<PointT> tree(cloud);
   computePointGaussians(*cloud, tree, params, out);
 }
 
