@@ -183,7 +183,12 @@ public:
     std::vector<pcl::Correspondence> found(n);
     std::vector<char> ok(n, 0);
     const std::ptrdiff_t block = 256;
-#pragma omp parallel
+    // Threads only when the search is long enough (~0.5 us per batched k = 1 query) to
+    // pay for waking them: on a loaded machine a parallel region can cost a scheduler
+    // time slice (measured ~5 ms per region, 2 cores, load 5). The per-query path is
+    // ~6x slower and always runs in parallel.
+    const bool parallel = !batch || n >= 16384;
+#pragma omp parallel if (parallel)
     {
       pcl::Indices index(1);
       std::vector<float> distance(1);

@@ -82,7 +82,11 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   const std::ptrdiff_t n_blocks = (n_pairs + block - 1) / block;
   std::vector<NormalEquations> partial(n_blocks, NormalEquations(centre));
   std::vector<std::size_t> partial_used(n_blocks, 0);
-#pragma omp parallel for schedule(dynamic, 1)
+  // A parallel region costs a thread wake-up, which on a loaded machine can take a
+  // scheduler time slice (measured ~5 ms per region, 2 cores, load 5): more than the
+  // whole sum for a few thousand pairs (~1 ms). Threads only for large sums.
+  const bool parallel = n_pairs >= 8 * block;
+#pragma omp parallel for schedule(dynamic, 1) if (parallel)
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
     NormalEquations& local = partial[b];
     std::size_t& local_used = partial_used[b];
