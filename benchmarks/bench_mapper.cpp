@@ -51,12 +51,11 @@ struct Run
 
 Run
 mapDataset(const io::NativeDataset& ds,
+           mp::MapperConfig config,
            double r_max,
            std::size_t max_scans,
            const char* label)
 {
-  mp::MapperConfig config;
-  config.mode = mp::MapperMode::Penalty;
   config.r_max = r_max;
   mp::Mapper mapper(config, ds.info().extrinsics);
   if (const auto d = mp::estimateHeadingOffset(ds.gnss(), ds.imu(), config))
@@ -88,14 +87,15 @@ total(const mp::ScanReport& r)
   return r.time_predict_ms + r.time_register_ms + r.time_update_ms;
 }
 
-/// Medians of the first and last 10% of the scans after the first 50 m.
+/// Medians of `value` over the first and last 10% of the scans after the first 50 m.
+template <typename F>
 std::pair<double, double>
-flatness(const Run& run)
+flatness(const Run& run, F value)
 {
   std::vector<double> t;
   for (std::size_t i = 0; i < run.reports.size(); ++i)
     if (run.distance[i] >= 50.0)
-      t.push_back(total(run.reports[i]));
+      t.push_back(value(run.reports[i]));
   if (t.size() < 20)
     return {0.0, 0.0};
   const std::size_t k = t.size() / 10;
@@ -107,7 +107,7 @@ flatness(const Run& run)
 int
 main(int argc, char** argv)
 {
-  std::string preset = "lake", csv = "bench_mapper.csv", work;
+  std::string preset = "lake", csv = "bench_mapper.csv", work, yaml;
   int every = 5;
   std::size_t max_scans = 0;
   bool no_cut_run = true;
@@ -128,11 +128,13 @@ main(int argc, char** argv)
       csv = next();
     else if (a == "--work")
       work = next();
+    else if (a == "--config")
+      yaml = next();
     else if (a == "--skip-no-cut")
       no_cut_run = false;
     else {
       std::cerr << "usage: bench_mapper [--preset lake] [--every 5] [--max-scans N] "
-                   "[--csv file] [--work dir] [--skip-no-cut]\n";
+                   "[--csv file] [--work dir] [--config mapper.yaml] [--skip-no-cut]\n";
       return 2;
     }
   }
@@ -149,19 +151,27 @@ main(int argc, char** argv)
     pcl_penalty_icp::sim::simulateDataset(config, dir);
   }
   const auto ds = io::NativeDataset::open(dir);
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  if (!yaml.empty())
+    config = mp::loadMapperConfigYaml(yaml);
   std::vector<Run> runs;
-  runs.push_back(
-      mapDataset(*ds, mp::MapperConfig().r_max, max_scans, "cut r_max=100m"));
+  const std::string cut_label
+      = "cut r_max=" + std::to_string(static_cast<int>(config.r_max)) + "m";
+  runs.push_back(mapDataset(*ds, config, config.r_max, max_scans, cut_label.c_str()));
   if (no_cut_run)
-    runs.push_back(mapDataset(*ds, 0.0, max_scans, "no cut (whole map)"));
+    runs.push_back(mapDataset(*ds, config, 0.0, max_scans, "no cut (whole map)"));
 
   std::cout << "bench_mapper: preset " << preset << ", one scan in " << every << " ("
-            << runs[0].reports.size() << " scans mapped), mode penalty\n";
+            << runs[0].reports.size() << " scans mapped), mode "
+            << mp::toString(config.mode) << ", target_leaf " << config.target_leaf
+            << " m, voxel_leaf " << config.voxel_leaf << " m, rebuild_distance "
+            << config.rebuild_distance << " m\n";
   std::cout << std::left << std::setw(22) << "run" << std::right << std::setw(10)
             << "median ms" << std::setw(12) << "first10% ms" << std::setw(12)
             << "last10% ms" << std::setw(8) << "ratio" << std::setw(12) << "cut pts"
-            << std::setw(12) << "map pts" << std::setw(10) << "B/point" << std::setw(10)
-            << "fallback"
+            << std::setw(20) << "cut first/last10%" << std::setw(12) << "map pts"
+            << std::setw(10) << "B/point" << std::setw(10) << "fallback"
             << "\n";
   std::ostringstream out;
   out << "run,index,stamp,distance_m,points_in_scan,points_in_cut_map,map_size,"
@@ -173,12 +183,15 @@ main(int argc, char** argv)
       t.push_back(total(r));
       cut.push_back(double(r.points_in_cut_map));
     }
-    const auto [first, last] = flatness(run);
+    const auto [first, last] = flatness(run, total);
+    const auto [cut_first, cut_last] = flatness(
+        run, [](const mp::ScanReport& r) { return double(r.points_in_cut_map); });
     std::cout << std::left << std::setw(22) << run.label << std::right << std::fixed
               << std::setprecision(1) << std::setw(10) << median(t) << std::setw(12)
               << first << std::setw(12) << last << std::setw(8) << std::setprecision(2)
               << (first > 0 ? last / first : 0.0) << std::setw(12)
-              << std::setprecision(0) << median(cut) << std::setw(12) << run.map_points
+              << std::setprecision(0) << median(cut) << std::setw(10) << cut_first
+              << std::setw(10) << cut_last << std::setw(12) << run.map_points
               << std::setw(10) << std::setprecision(1)
               << double(run.map_bytes) / std::max<std::size_t>(1, run.map_points)
               << std::setw(10) << run.fallbacks << "\n";
