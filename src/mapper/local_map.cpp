@@ -291,6 +291,10 @@ LocalMap::gatherTarget(const Eigen::Vector3d& centre,
   }
   const double r2 = radius * radius;
   const auto key_of = [this](std::uint32_t t) { return keyOf(tiles_[t].coord); };
+  // Pass 1: the tiles that intersect the ball (and whether wholly inside), so that
+  // the output is allocated once.
+  std::vector<std::pair<std::uint32_t, bool>> picked;
+  std::size_t count = 0;
   for (int ix = lo.x(); ix <= hi.x(); ++ix)
     for (int iy = lo.y(); iy <= hi.y(); ++iy)
       for (int iz = lo.z(); iz <= hi.z(); ++iz) {
@@ -311,17 +315,22 @@ LocalMap::gatherTarget(const Eigen::Vector3d& centre,
               = (bmin - centre).cwiseAbs().cwiseMax((bmax - centre).cwiseAbs());
           inside = f.squaredNorm() <= r2;
         }
-        const auto& ids = tiles_[t].targets;
-        for (const TargetRef id : ids) {
-          const Eigen::Vector3f& p = xyz_[targets_[id].point()];
-          if (!inside && (p.cast<double>() - centre).squaredNorm() > r2)
-            continue;
-          pcl::PointXYZ q;
-          q.getVector3fMap() = p;
-          cloud.push_back(q);
-          refs.push_back(id);
-        }
+        picked.emplace_back(t, inside);
+        count += tiles_[t].targets.size();
       }
+  // Pass 2: the points.
+  cloud.reserve(count);
+  refs.reserve(count);
+  for (const auto& [t, inside] : picked)
+    for (const TargetRef id : tiles_[t].targets) {
+      const Eigen::Vector3f& p = xyz_[targets_[id].point()];
+      if (!inside && (p.cast<double>() - centre).squaredNorm() > r2)
+        continue;
+      pcl::PointXYZ q;
+      q.getVector3fMap() = p;
+      cloud.push_back(q);
+      refs.push_back(id);
+    }
 }
 
 void
