@@ -198,6 +198,38 @@ alignDegenerate(const typename pcl::PointCloud<P>::Ptr& tgt,
 }
 } // namespace
 
+// A search method handed over with force_no_recompute (the mapper's shared tree) is
+// used for the Gaussians and the correspondences, and gives the batch tree's result.
+TEST(PenaltyIcp, CallerSearchMethodGivesTheSameResult)
+{
+  using P = pcl::PointXYZ;
+  auto tgt = ppi_test::makeScene<P>(0.01, 1);
+  auto src = pcl::make_shared<pcl::PointCloud<P>>();
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<P>(0.01, 2), *src, makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
+  for (auto mode : {CostMode::PointToPlane, CostMode::PointToGaussian}) {
+    PenaltyIterativeClosestPoint<P, P> own, shared;
+    for (auto* icp : {&own, &shared}) {
+      configure<P>(*icp);
+      icp->setCostMode(mode);
+      icp->setInputSource(src);
+      icp->setInputTarget(tgt);
+    }
+    auto tree = pcl::make_shared<pcl::search::KdTree<P>>();
+    tree->setInputCloud(tgt);
+    shared.setSearchMethodTarget(tree, true);
+    pcl::PointCloud<P> out;
+    own.align(out);
+    shared.align(out);
+    ASSERT_TRUE(own.hasConverged());
+    ASSERT_TRUE(shared.hasConverged());
+    EXPECT_EQ(shared.getSearchMethodTarget(), tree);
+    EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
+    EXPECT_TRUE(
+        own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));
+  }
+}
+
 TEST(PenaltyIcp, SinglePlaneWithAndWithoutGnss)
 {
   using P = pcl::PointNormal;

@@ -1,7 +1,12 @@
-// Target Gaussians: normals on analytic surfaces, clamp, invalid neighbourhoods.
+// Target Gaussians: normals on analytic surfaces, clamp, invalid neighbourhoods; the
+// batch kd-tree against pcl::KdTreeFLANN.
 #include "surfaces.h"
 
+#include <pcl_penalty_icp/correspondence_estimation_omp.h>
 #include <pcl_penalty_icp/target_gaussians.h>
+
+#include <pcl/common/transforms.h>
+#include <pcl/search/kdtree.h>
 
 #include <gtest/gtest.h>
 
@@ -77,4 +82,77 @@ TEST(TargetGaussians, FromCovarianceAndNormal)
   EXPECT_TRUE(gn.covariance().isApprox(
       Eigen::Vector3d(1, 1e-4, 1).asDiagonal().toDenseMatrix(), 1e-5));
   EXPECT_FALSE(gaussianFromNormal({0, 0, 0}, 1e-4, 1.0).valid);
+}
+
+// The batch kd-tree answers exactly what pcl::KdTreeFLANN answers, NaN points skipped.
+TEST(TargetGaussians, BatchTreeMatchesKdTreeFlann)
+{
+  auto cloud = ppi_test::makeScene<pcl::PointXYZ>(0.03, 5, 0.3);
+  pcl::PointXYZ nan;
+  nan.x = nan.y = nan.z = std::numeric_limits<float>::quiet_NaN();
+  cloud->insert(cloud->begin() + 7, nan);
+  cloud->push_back(nan);
+  cloud->is_dense = false;
+  for (double radius : {0.0, 0.5}) {
+    GaussianEstimationParams params;
+    params.radius = radius;
+    pcl::KdTreeFLANN<pcl::PointXYZ> flann;
+    flann.setInputCloud(cloud);
+    const BatchKdTree<pcl::PointXYZ> batch(cloud);
+    EXPECT_EQ(batch.size(), cloud->size() - 2);
+    PointGaussians a, b;
+    computePointGaussians(*cloud, flann, params, a);
+    computePointGaussians(*cloud, batch, params, b);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].valid, b[i].valid) << i;
+      if (!a[i].valid)
+        continue;
+      EXPECT_TRUE(a[i].eigenvalues.isApprox(b[i].eigenvalues, 1e-6f)) << i;
+      EXPECT_TRUE(a[i].covariance().isApprox(b[i].covariance(), 1e-6)) << i;
+    }
+  }
+}
+
+TEST(TargetGaussians, BatchCorrespondencesMatchPcl)
+{
+  auto tgt = ppi_test::makeScene<pcl::PointXYZ>(0.03, 6, 0.3);
+  auto src = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<pcl::PointXYZ>(0.03, 7, 0.3),
+      *src,
+      ppi_test::makeTransform(0.01, -0.02, 0.05, Eigen::Vector3d(0.2, -0.1, 0.05)));
+  // PCL's own estimator asserts on NaN: it sees the finite points, ours one more NaN.
+  pcl::registration::CorrespondenceEstimation<pcl::PointXYZ, pcl::PointXYZ> ref;
+  ref.setInputSource(pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(*src));
+  pcl::PointXYZ nan;
+  nan.x = nan.y = nan.z = std::numeric_limits<float>::quiet_NaN();
+  src->push_back(nan);
+  src->is_dense = false;
+  ref.setInputTarget(tgt);
+  pcl::Correspondences expected;
+  ref.determineCorrespondences(expected, 0.3);
+  ASSERT_GT(expected.size(), src->size() / 2);
+
+  // Own batch tree, a shared one, and a caller's search method (per-query path).
+  for (int variant = 0; variant < 3; ++variant) {
+    CorrespondenceEstimationOMP<pcl::PointXYZ, pcl::PointXYZ> ce;
+    ce.setInputSource(src);
+    ce.setInputTarget(tgt);
+    if (variant == 1)
+      ce.setBatchTree(pcl::make_shared<const BatchKdTree<pcl::PointXYZ>>(tgt));
+    if (variant == 2) {
+      auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+      tree->setInputCloud(tgt);
+      ce.setSearchMethodTarget(tree, true);
+    }
+    pcl::Correspondences got;
+    ce.determineCorrespondences(got, 0.3);
+    ASSERT_EQ(got.size(), expected.size()) << variant;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].index_query, expected[i].index_query) << variant;
+      EXPECT_EQ(got[i].index_match, expected[i].index_match) << variant;
+      EXPECT_FLOAT_EQ(got[i].distance, expected[i].distance) << variant;
+    }
+  }
 }
