@@ -8,6 +8,11 @@ namespace pcl_penalty_icp {
 
 namespace detail {
 
+/** \brief Fewer points are done on one thread: waking a second one can cost a
+ * scheduler time slice on a loaded machine (~5 ms), more than ~4k points take
+ * (~3.5 us each for k = 20). */
+constexpr std::ptrdiff_t kParallelGaussians = 4096;
+
 /** \brief The Gaussian of `p` from its neighbours (cloud indices `nn`, squared
  * distances `d2`, closest first; `found` of them), or an invalid one. */
 template <typename PointT, typename Index>
@@ -60,7 +65,7 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
   out.assign(cloud.size(), PointGaussian());
   const int k = std::max(params.k_neighbours, 1);
   const auto n = static_cast<std::ptrdiff_t>(cloud.size());
-#pragma omp parallel
+#pragma omp parallel if (n >= detail::kParallelGaussians)
   {
     pcl::Indices nn;
     std::vector<float> d2;
@@ -88,7 +93,7 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
   const int k = std::max(params.k_neighbours, 1);
   const auto n = static_cast<std::ptrdiff_t>(cloud.size());
   const std::ptrdiff_t block = 128;
-#pragma omp parallel
+#pragma omp parallel if (n >= detail::kParallelGaussians)
   {
     std::vector<float> xyz;
     std::vector<std::ptrdiff_t> row;
