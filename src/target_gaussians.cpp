@@ -74,6 +74,29 @@ medianSmallestEigenvalue(const PointGaussians& gaussians)
   return *mid;
 }
 
+double
+medianPlaneVariance(const PointGaussians& gaussians,
+                    double planar_ratio,
+                    double min_fraction)
+{
+  std::vector<float> planar;
+  std::size_t valid = 0;
+  for (const auto& g : gaussians) {
+    if (!g.valid)
+      continue;
+    ++valid;
+    if (g.eigenvalues(0) < planar_ratio * g.eigenvalues(1))
+      planar.push_back(g.eigenvalues(0));
+  }
+  if (valid == 0)
+    return 0.0;
+  if (static_cast<double>(planar.size()) < min_fraction * static_cast<double>(valid))
+    return medianSmallestEigenvalue(gaussians);
+  auto mid = planar.begin() + planar.size() / 2;
+  std::nth_element(planar.begin(), mid, planar.end());
+  return *mid;
+}
+
 template void
 computePointGaussians<pcl::PointXYZ>(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr&,
                                      const GaussianEstimationParams&,

@@ -124,8 +124,8 @@ public:
   {
     return mode_;
   }
-  /** \brief s of eq. 7 (m^-2); 0 (the default) picks 1 / (median l1 of the target
-   * Gaussians), the inverse squared plane thickness of the map. */
+  /** \brief s of eq. 7 (m^-2); 0 (the default) picks 1 / medianPlaneVariance() of the
+   * target Gaussians, the inverse squared plane thickness of the map. */
   void
   setScale(double s)
   {

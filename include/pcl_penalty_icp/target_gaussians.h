@@ -74,9 +74,21 @@ void computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& clo
                            const GaussianEstimationParams& params,
                            PointGaussians& out);
 
-/** \brief The median l1 of the valid Gaussians (0 when none): the map's squared plane
- * thickness, whose inverse is the default scale s of eq. 7. */
+/** \brief The median l1 of the valid Gaussians (0 when none). */
 double medianSmallestEigenvalue(const PointGaussians& gaussians);
+
+/** \brief The map's squared plane thickness, whose inverse is the default scale s of
+ * eq. 7 (METHOD.md: s = 1/l1, the inverse variance of a point's distance to its local
+ * plane): the median l1 over the planar Gaussians (l1 < planar_ratio * l2).
+ *
+ * Only planar neighbourhoods measure plane thickness: in a forest most Gaussians sit on
+ * trunks, branches and needles, whose l1 is their size, not the sensor noise (on the
+ * simulated `mini` forest the median l1 over all is (0.15 m)^2 and over the planar ones
+ * (2 cm)^2). With fewer than `min_fraction` of the valid Gaussians planar, the median
+ * over all of them is returned; 0 when none is valid. */
+double medianPlaneVariance(const PointGaussians& gaussians,
+                           double planar_ratio = 0.1,
+                           double min_fraction = 0.05);
 
 } // namespace pcl_penalty_icp
 

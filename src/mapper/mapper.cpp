@@ -116,6 +116,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   if (!trace.empty()) {
     report.correspondences = trace.back().correspondences;
     const double s = icp_->getScale();
+    report.scale = s;
     if (s > 0.0 && trace.back().point_cost >= 0.0)
       report.residual = std::sqrt(trace.back().point_cost / s);
   }

@@ -167,7 +167,7 @@ TEST(PenaltyIcp, TraceHessianAndGaussiansOncePerTarget)
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(H);
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
   EXPECT_NEAR(
-      icp.getScale(), 1.0 / medianSmallestEigenvalue(*g1), 1e-6 * icp.getScale());
+      icp.getScale(), 1.0 / medianPlaneVariance(*g1), 1e-6 * icp.getScale());
 }
 
 namespace {

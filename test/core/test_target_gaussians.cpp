@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 using namespace pcl_penalty_icp;
 
 TEST(TargetGaussians, PlaneNormalAndClamp)
@@ -40,6 +42,31 @@ TEST(TargetGaussians, NoisyPlaneThicknessGivesScale)
   // A k-neighbourhood's PCA underestimates the noise variance a little.
   EXPECT_GT(l1, 0.3 * sigma * sigma);
   EXPECT_LT(l1, 1.5 * sigma * sigma);
+}
+
+TEST(TargetGaussians, PlaneThicknessIgnoresClutter)
+{
+  // A noisy plane scene next to a larger "bush" of uniform clutter: the median l1 over
+  // all Gaussians measures the bush, the planar median the plane's noise.
+  const double sigma = 0.02;
+  auto scene = ppi_test::makeScene<pcl::PointXYZ>(sigma, 3, 0.2);
+  const std::size_t plane_points = scene->size();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.f, 4.f);
+  for (std::size_t i = 0; i < 2 * plane_points; ++i)
+    scene->push_back(pcl::PointXYZ(20.f + u(rng), u(rng), u(rng)));
+  PointGaussians g;
+  GaussianEstimationParams params;
+  params.k_neighbours = 30;
+  computePointGaussians<pcl::PointXYZ>(scene, params, g);
+  const double all = medianSmallestEigenvalue(g);
+  const double planar = medianPlaneVariance(g);
+  EXPECT_GT(all, 10.0 * sigma * sigma);
+  EXPECT_GT(planar, 0.3 * sigma * sigma);
+  EXPECT_LT(planar, 1.5 * sigma * sigma);
+  // Without enough planar Gaussians it falls back to the median over all.
+  EXPECT_DOUBLE_EQ(medianPlaneVariance(g, 0.1, 0.9), all);
+  EXPECT_EQ(medianPlaneVariance(PointGaussians()), 0.0);
 }
 
 TEST(TargetGaussians, InvalidForNaNAndSparse)

@@ -118,7 +118,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
     // per align (the mapper re-aligns against the same cut map many times).
     if (target_gaussians_ != median_l1_source_) {
       median_l1_
-          = target_gaussians_ ? medianSmallestEigenvalue(*target_gaussians_) : 0.0;
+          = target_gaussians_ ? medianPlaneVariance(*target_gaussians_) : 0.0;
       median_l1_source_ = target_gaussians_;
     }
     effective_scale_ = median_l1_ > 0.0 ? 1.0 / median_l1_ : 1.0 / (0.03 * 0.03);

@@ -43,6 +43,7 @@ struct ScanReport
   int icp_iterations = 0;
   std::size_t correspondences = 0;
   double residual = 0.0; ///< m, RMS point-to-plane distance at the last iteration
+  double scale = 0.0;    ///< s of eq. 7 used for this scan (m^-2)
   std::size_t penalties = 0;
   bool cut_map_rebuilt = false;
   double time_predict_ms = 0.0;

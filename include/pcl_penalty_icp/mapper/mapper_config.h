@@ -59,7 +59,7 @@ struct MapperConfig
   double icp_translation_epsilon = 1e-3;        ///< m: convergence on the step
   double icp_rotation_epsilon = 5e-4;           ///< rad: convergence on the step
   CostMode cost_mode = CostMode::PointToPlane;  ///< eq. 7 (the paper's implementation)
-  double scale = 0.0; ///< s of eq. 7 (m^-2); 0: 1 / median l1 of the cut map
+  double scale = 0.0; ///< s of eq. 7 (m^-2); 0: 1 / plane variance of the cut map
   RobustKernel robust_kernel{RobustKernelType::Huber, 3.0};
 
   // --- prior ---
