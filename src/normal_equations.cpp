@@ -36,6 +36,25 @@ NormalEquations::addTerm(const Eigen::Vector3d& p,
   return true;
 }
 
+bool
+NormalEquations::addDirectionTerm(const Eigen::Vector3d& d,
+                                  const Eigen::Vector3d& d_q,
+                                  const Eigen::Vector3d& n,
+                                  double w)
+{
+  if (!(w > 0.0) || !std::isfinite(w) || !d.allFinite() || !d_q.allFinite()
+      || !n.allFinite())
+    return false;
+  const double r = n.dot(d_q - d);
+  Vector6d J = Vector6d::Zero();
+  J.head<3>() = d.cross(n);
+  H_.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+  g_ += (w * r) * J;
+  cost_ += w * r * r;
+  ++terms_;
+  return true;
+}
+
 void
 NormalEquations::merge(const NormalEquations& other)
 {

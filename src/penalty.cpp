@@ -46,10 +46,22 @@ Penalty::Penalty(const Eigen::Vector3d& point_map,
   eigenvalues_ = es.eigenvalues();
 }
 
+Penalty
+Penalty::direction(const Eigen::Vector3d& direction_map,
+                   const Eigen::Vector3d& direction_scan,
+                   const Eigen::Matrix3d& covariance)
+{
+  Penalty p(direction_map, direction_scan, covariance);
+  p.kind_ = Kind::Direction;
+  return p;
+}
+
 double
 Penalty::mahalanobisSquared(const Eigen::Isometry3d& T_map_scan) const
 {
-  const Eigen::Vector3d e = point_map_ - T_map_scan * point_scan_;
+  const Eigen::Vector3d e
+      = isDirection() ? Eigen::Vector3d(point_map_ - T_map_scan.linear() * point_scan_)
+                      : Eigen::Vector3d(point_map_ - T_map_scan * point_scan_);
   const Eigen::Vector3d proj = eigenvectors_.transpose() * e;
   return (proj.array().square() / eigenvalues_.array()).sum();
 }
@@ -91,18 +103,25 @@ makeGnssAttitudePenalties(const Eigen::Vector3d& antenna_map,
   out.emplace_back(antenna_map, lever_arm_scan, covariance);
 
   const double sg = config.gravity_arm * config.roll_pitch_stddev;
-  Eigen::Matrix3d W2 = covariance;
-  W2(0, 0) += sg * sg;
-  W2(1, 1) += sg * sg;
-  const Eigen::Vector3d below = -config.gravity_arm * z;
-  out.emplace_back(antenna_map + below, lever_arm_scan + R.transpose() * below, W2);
-
   const double sh = config.heading_arm * config.heading_stddev;
   const double sv = config.heading_arm * config.roll_pitch_stddev;
-  const Eigen::Matrix3d W3 = covariance + sh * sh * lateral * lateral.transpose()
-                             + sv * sv * z * z.transpose();
+  // A floor keeps A positive-definite when a standard deviation is 0.
+  const double floor = 1e-12 * (1.0 + config.gravity_arm + config.heading_arm);
+  const Eigen::Matrix3d A2 = (sg * sg + floor) * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d A3 = sh * sh * lateral * lateral.transpose()
+                             + sv * sv * (z * z.transpose() + h * h.transpose())
+                             + floor * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d below = -config.gravity_arm * z;
   const Eigen::Vector3d ahead = config.heading_arm * h;
-  out.emplace_back(antenna_map + ahead, lever_arm_scan + R.transpose() * ahead, W3);
+  if (config.correlated) {
+    out.push_back(Penalty::direction(below, R.transpose() * below, A2));
+    out.push_back(Penalty::direction(ahead, R.transpose() * ahead, A3));
+  } else {
+    out.emplace_back(
+        antenna_map + below, lever_arm_scan + R.transpose() * below, covariance + A2);
+    out.emplace_back(
+        antenna_map + ahead, lever_arm_scan + R.transpose() * ahead, covariance + A3);
+  }
   return out;
 }
 

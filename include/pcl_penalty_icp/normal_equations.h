@@ -33,6 +33,14 @@ public:
                const Eigen::Vector3d& n,
                double w);
 
+  /** \brief Adds w (n^T (d_q - d))^2 for a direction d (the current, rotated scan
+   * vector) against d_q: J = [(d x n)^T, 0], translation does not enter. Non-finite
+   * input or w <= 0 is skipped (returns false). */
+  bool addDirectionTerm(const Eigen::Vector3d& d,
+                        const Eigen::Vector3d& d_q,
+                        const Eigen::Vector3d& n,
+                        double w);
+
   /** \brief Adds another accumulator with the same centre (OpenMP reduction). */
   void merge(const NormalEquations& other);
 

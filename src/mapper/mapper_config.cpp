@@ -174,7 +174,7 @@ attitudeField(T AttitudePenaltyConfig::*member)
           [member](const MapperConfig& c) {
             std::ostringstream os;
             os.precision(17);
-            os << c.attitude.*member;
+            os << std::boolalpha << c.attitude.*member;
             return os.str();
           }};
 }
@@ -229,6 +229,7 @@ fields()
         = attitudeField(&AttitudePenaltyConfig::roll_pitch_stddev);
     m["attitude.heading_stddev"]
         = attitudeField(&AttitudePenaltyConfig::heading_stddev);
+    m["attitude.correlated"] = attitudeField(&AttitudePenaltyConfig::correlated);
     m["robust_kernel.type"]
         = {[](MapperConfig& c, const YAML::Node& n) {
              c.robust_kernel.type = parseRobustKernelType(n.as<std::string>());

@@ -146,9 +146,10 @@ TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
   est.setTargetGaussians(g);
   est.setSourcePointVariance(0.01 * 0.01);
   const Eigen::Matrix3d cov = Eigen::Vector3d(0.02, 0.03, 0.05).asDiagonal();
-  est.setPenalties(
-      pcl::make_shared<Penalties>(Penalties{Penalty({1, 2, 3}, {1.1, 2.05, 2.9}, cov),
-                                            Penalty({-4, 0, 1}, {-4, 0.2, 1.1}, cov)}));
+  est.setPenalties(pcl::make_shared<Penalties>(
+      Penalties{Penalty({1, 2, 3}, {1.1, 2.05, 2.9}, cov),
+                Penalty({-4, 0, 1}, {-4, 0.2, 1.1}, cov),
+                Penalty::direction({0, 0, -10}, {0.2, -0.1, -10}, 0.5 * cov)}));
   const auto corr = identityCorrespondences<pcl::PointXYZ>(src.size());
 
   Eigen::Matrix4f inc;
@@ -192,7 +193,7 @@ TEST_P(CostJacobian, HessianAndStepMatchNumericalCost)
   EXPECT_LT((lhs - rhs).norm(), 2e-2 * rhs.norm()) << lhs.transpose() << "\n"
                                                    << rhs.transpose();
   EXPECT_EQ(d.rank, 6);
-  EXPECT_EQ(d.penalties, 2u);
+  EXPECT_EQ(d.penalties, 3u);
   EXPECT_EQ(d.correspondences, src.size());
 }
 
@@ -253,6 +254,30 @@ TEST(PointToGaussianEstimator, OnePenaltyFixesPositionOnly)
   // Orientation is unconstrained: left exactly where it was.
   EXPECT_LT((T.topLeftCorner<3, 3>() - T0.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(),
             1e-12);
+}
+
+TEST(PointToGaussianEstimator, GnssAndCorrelatedAttitudeRecoverFullPose)
+{
+  // One GNSS point and the two attitude directions: position from the fix, rotation
+  // from the IMU, each exactly, even with a poor (3 m) fix.
+  const Eigen::Matrix4d T_true
+      = ppi_test::makeTransformD(0.05, -0.2, 0.9, {30, -12, 4});
+  const Eigen::Matrix3d R = T_true.topLeftCorner<3, 3>();
+  const Eigen::Vector3d lever(-0.8, 0, 0.4);
+  const Eigen::Vector3d antenna = (T_true * lever.homogeneous()).head<3>();
+  const Penalties ps = makeGnssAttitudePenalties(
+      antenna, Eigen::Vector3d(9, 9, 16).asDiagonal(), lever, Eigen::Quaterniond(R));
+  int rank = 0;
+  const Eigen::Matrix4d T = solvePenaltiesOnly(
+      ps, ppi_test::makeTransformD(0, 0, 0.5, {28, -10, 3}), 20, &rank);
+  EXPECT_EQ(rank, 6);
+  EXPECT_LT((T - T_true).cwiseAbs().maxCoeff(), 1e-9) << T;
+  // The directions alone fix the rotation and leave the translation where it was.
+  const Penalties dirs(ps.begin() + 1, ps.end());
+  const Eigen::Matrix4d T0 = ppi_test::makeTransformD(0, 0, 0.5, {28, -10, 3});
+  const Eigen::Matrix4d Td = solvePenaltiesOnly(dirs, T0, 20, &rank);
+  EXPECT_EQ(rank, 3);
+  EXPECT_LT((Td.topLeftCorner<3, 3>() - R).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(PointToGaussianEstimator, AnisotropicPenaltyPullsHardestOnItsCertainAxis)

@@ -70,9 +70,14 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   if (nc > 0)
     centre /= static_cast<double>(nc);
   else if (penalties_ && !penalties_->empty()) {
+    std::size_t np = 0; // direction penalties have no position
     for (const Penalty& pen : *penalties_)
-      centre += (T_abs * pen.pointScan().homogeneous()).head<3>();
-    centre /= static_cast<double>(penalties_->size());
+      if (!pen.isDirection()) {
+        centre += (T_abs * pen.pointScan().homogeneous()).head<3>();
+        ++np;
+      }
+    if (np > 0)
+      centre /= static_cast<double>(np);
   }
 
   // Fixed blocks merged in order: the sum does not depend on thread scheduling.
@@ -152,10 +157,17 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   std::size_t K = 0;
   if (penalties_) {
     for (const Penalty& pen : *penalties_) {
-      const Eigen::Vector3d p = (T_abs * pen.pointScan().homogeneous()).head<3>();
       const Eigen::Vector3d& q = pen.pointMap();
-      for (int i = 0; i < 3; ++i)
-        pens.addTerm(p, q, pen.eigenvectors().col(i), 1.0 / pen.eigenvalues()(i));
+      if (pen.isDirection()) {
+        const Eigen::Vector3d d = R_abs * pen.pointScan();
+        for (int i = 0; i < 3; ++i)
+          pens.addDirectionTerm(
+              d, q, pen.eigenvectors().col(i), 1.0 / pen.eigenvalues()(i));
+      } else {
+        const Eigen::Vector3d p = (T_abs * pen.pointScan().homogeneous()).head<3>();
+        for (int i = 0; i < 3; ++i)
+          pens.addTerm(p, q, pen.eigenvectors().col(i), 1.0 / pen.eigenvalues()(i));
+      }
       ++K;
     }
   }
