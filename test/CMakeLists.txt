@@ -4,9 +4,11 @@ include(GoogleTest)
 # Tests read the shared real data through ../shared/data from the project root.
 get_filename_component(PPI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
-# ppi_add_test(<name> <source> LIBS <targets...>)
+# ppi_add_test(<name> <source> [WHOLE] LIBS <targets...>)
+# WHOLE: one ctest for the whole binary instead of one per test case, for suites whose
+# shared fixture is expensive (it would otherwise be set up once per test case).
 function(ppi_add_test name source)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "WHOLE" "" "LIBS" ${ARGN})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     message(WARNING "test ${name}: ${source} not found, not built")
     return()
@@ -18,7 +20,12 @@ function(ppi_add_test name source)
     PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}"
     PPI_BINARY_DIR="${PROJECT_BINARY_DIR}"
     PPI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  if(ARG_WHOLE)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 1800)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endif()
 endfunction()
 
 foreach(module core io sim mapper eval)

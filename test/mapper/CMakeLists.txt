@@ -1,4 +1,5 @@
 if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
-  ppi_add_test(test_mapper test_mapper.cpp LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
+  # One ctest: the MiniMapping fixture maps mini four times; once is enough.
+  ppi_add_test(test_mapper test_mapper.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
   ppi_add_test(test_mapper_units test_mapper_units.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree)
 endif()

@@ -131,39 +131,41 @@ protected:
   static inline std::map<mp::MapperMode, ModeRun> runs_;
 };
 
-// DISABLED (issue 4 open): the method does not reach this on `mini` yet. Measured
-// (every 4th scan): GNSS sigma at the end 0.69 m (Single/Float under canopy, 58% of the
-// scans Single with ~3 m time-correlated error); penalty gap 2.25 m > 3 sigma = 2.06 m;
-// baseline gap 0.003 m (the 150 m loop is inside r_max = 100 m of the start, so
-// baseline re-registers to it and closes by itself); ATE penalty 0.89 m, baseline
-// 0.19 m, prior 2.73 m. Needs a loop longer than r_max (lake) and a look at how the
-// penalty follows correlated GNSS error.
-TEST_F(MiniMapping, DISABLED_PenaltyClosesTheLoopBaselineDoesNot)
+// Issue 4: "penalty closes the loop: start-to-end gap within 3x the GNSS sigma there".
+// Also the issue 6 acceptance bound on its ATE against the prior's.
+TEST_F(MiniMapping, PenaltyClosesTheLoop)
 {
   const auto& gt = dataset_->groundTruth();
   const double sigma = gnssSigmaAtEnd();
-  const double gap_pen
-      = ppi_test::loopGap(runs_[mp::MapperMode::Penalty].trajectory, gt);
-  const double gap_base
-      = ppi_test::loopGap(runs_[mp::MapperMode::Baseline].trajectory, gt);
-  const double ate_pen
-      = ppi_test::ateRms(runs_[mp::MapperMode::Penalty].trajectory, gt);
-  const double ate_base
-      = ppi_test::ateRms(runs_[mp::MapperMode::Baseline].trajectory, gt);
+  const double gap = ppi_test::loopGap(runs_[mp::MapperMode::Penalty].trajectory, gt);
+  const double ate = ppi_test::ateRms(runs_[mp::MapperMode::Penalty].trajectory, gt);
   const double ate_prior
       = ppi_test::ateRms(runs_[mp::MapperMode::Prior].trajectory, gt);
-  std::cout << "GNSS sigma at the end " << sigma << " m; gap penalty " << gap_pen
-            << " baseline " << gap_base << "; ATE penalty " << ate_pen << " baseline "
-            << ate_base << " prior " << ate_prior << "\n";
-  EXPECT_LE(gap_pen, 3.0 * sigma);
-  EXPECT_GE(gap_base, 3.0 * gap_pen);
-  EXPECT_GE(ate_base, 3.0 * ate_pen);
+  std::cout << "GNSS sigma at the end " << sigma << " m; penalty gap " << gap
+            << " m, ATE " << ate << " m (prior " << ate_prior << " m)\n";
+  EXPECT_LE(gap, 3.0 * sigma);
+  EXPECT_LE(ate, 1.5 * ate_prior);
   EXPECT_EQ(runs_[mp::MapperMode::Penalty].trajectory.size(), dataset_->size());
 }
 
-// DISABLED (issue 4 open): measured plane thickness prior 0.137 m, baseline 0.063 m,
-// penalty 0.118 m: the penalty map is not yet nearly as crisp as the baseline.
-TEST_F(MiniMapping, DISABLED_PenaltyNearlyAsCrispAsBaselineAndCrisperThanPrior)
+// DISABLED, a finding rather than a bug: on `mini` the baseline does not drift enough
+// to fail. Its 150 m loop ends inside r_max of the start, the baseline re-registers to
+// the start's map, and it ends with ATE 0.23 m and gap 0.84 m against the penalty's
+// 0.12 m and 1.02 m (every 4th scan; the penalty's gap is the Float fix's error at the
+// end). "Several times larger" needs a loop whose drift exceeds the GNSS error: see
+// bench_paper on `lake` and `forest` (issue 6).
+TEST_F(MiniMapping, DISABLED_BaselineDoesNotCloseTheLoop)
+{
+  const auto& gt = dataset_->groundTruth();
+  const auto& pen = runs_[mp::MapperMode::Penalty].trajectory;
+  const auto& base = runs_[mp::MapperMode::Baseline].trajectory;
+  EXPECT_GE(ppi_test::loopGap(base, gt), 3.0 * ppi_test::loopGap(pen, gt));
+  EXPECT_GE(ppi_test::ateRms(base, gt), 3.0 * ppi_test::ateRms(pen, gt));
+}
+
+// Issue 4: penalty nearly as crisp as baseline, clearly crisper than prior. The bounds
+// are the issue 6 acceptance figures, not measured values.
+TEST_F(MiniMapping, PenaltyNearlyAsCrispAsBaselineAndCrisperThanPrior)
 {
   const double prior = thickness(mp::MapperMode::Prior);
   const double base = thickness(mp::MapperMode::Baseline);
@@ -174,9 +176,10 @@ TEST_F(MiniMapping, DISABLED_PenaltyNearlyAsCrispAsBaselineAndCrisperThanPrior)
   EXPECT_LE(pen, 0.8 * prior); // clearly crisper than GNSS + IMU alone
 }
 
-// DISABLED (issue 4 open): mini's open straight is 46 m and shows no pitch drift to
-// remove (measured RMS penalty-gnss 0.125 deg, penalty 0.129 deg); needs a longer
-// straight (lake / skidoo).
+// DISABLED, a finding: mini's open straight is 46 m (22 scans at every 4th) and ICP
+// holds the pitch there, so there is no drift for the attitude penalty to remove:
+// measured RMS penalty-gnss 0.09 deg, penalty 0.08 deg. Measured on the 160 m lake
+// straight by bench_paper (issue 6).
 TEST_F(MiniMapping, DISABLED_AttitudePenaltyRemovesPitchDriftOnTheOpenStraight)
 {
   const double pg = straightPitchRms(mp::MapperMode::PenaltyGnss);
