@@ -131,6 +131,8 @@ MapperConfig::validate() const
     bad("heading_correction_gain must be in [0, 1]");
   positive(prior_gnss_max_sigma, "prior_gnss_max_sigma");
   positive(gnss_gate_sigmas, "gnss_gate_sigmas");
+  if (gnss_gate_max_rejections < 1)
+    throw std::invalid_argument("MapperConfig: gnss_gate_max_rejections must be >= 1");
   positive(attitude.gravity_arm, "attitude.gravity_arm");
   positive(attitude.heading_arm, "attitude.heading_arm");
   positive(attitude.roll_pitch_stddev, "attitude.roll_pitch_stddev");
@@ -217,6 +219,7 @@ fields()
     m["heading_correction_gain"] = field(&MapperConfig::heading_correction_gain);
     m["prior_gnss_max_sigma"] = field(&MapperConfig::prior_gnss_max_sigma);
     m["gnss_gate_sigmas"] = field(&MapperConfig::gnss_gate_sigmas);
+    m["gnss_gate_max_rejections"] = field(&MapperConfig::gnss_gate_max_rejections);
     m["gnss_covariance_scale"] = field(&MapperConfig::gnss_covariance_scale);
     m["min_correspondences"] = field(&MapperConfig::min_correspondences);
     m["min_correspondence_ratio"] = field(&MapperConfig::min_correspondence_ratio);

@@ -223,11 +223,17 @@ Prior::predict(const io::Frame& frame)
     const double age = std::max(0.0, frame.stamp - last_accepted_fix_stamp_);
     const double gate
         = config_.gnss_gate_sigmas * sigma + 1.0 + 0.5 * std::min(age, 60.0);
-    if (frames_ == 0 || (f.position_enu - predicted).norm() <= gate) {
+    const bool inside = (f.position_enu - predicted).norm() <= gate;
+    if (frames_ == 0 || inside
+        || rejected_in_row_ + 1 >= config_.gnss_gate_max_rejections) {
       fix = f;
       est.gnss = f;
-    } else
+      est.gnss_reacquired = frames_ > 0 && !inside;
+      rejected_in_row_ = 0;
+    } else {
       est.gnss_rejected = true;
+      ++rejected_in_row_;
+    }
   }
 
   // Translation.
@@ -261,6 +267,8 @@ Prior::update(const io::Frame& frame,
       last_dt_ = dt;
     }
   }
+  if (prior.gnss_reacquired) // the jump to the fix is not a velocity
+    last_delta_ = Eigen::Isometry3d::Identity();
   last_pose_ = T;
   last_stamp_ = frame.stamp;
   if (frame.imu && prior.R_map_scan_imu)

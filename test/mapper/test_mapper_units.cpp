@@ -189,6 +189,43 @@ boxScan(const Eigen::Isometry3d& T_map_scan)
   return scan;
 }
 
+TEST(Prior, GateAcceptsTheFixAgainAfterRepeatedRejections)
+{
+  // Prior mode, RTK-quality fixes: the platform stands at the origin, then the fixes
+  // jump 50 m (a real jump: say, the first fixes were a multipath outlier). A gate
+  // that only widened with age would reject them for ~100 s; after
+  // gnss_gate_max_rejections in a row the next one is taken.
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Prior;
+  ASSERT_EQ(config.gnss_gate_max_rejections, 3);
+  mp::Prior prior(config, io::Extrinsics());
+  io::GnssFix fix;
+  fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
+  io::Frame f;
+  std::vector<bool> rejected, reacquired;
+  std::vector<double> x;
+  for (int k = 0; k < 7; ++k) {
+    f.stamp = k;
+    fix.stamp = k;
+    fix.position_enu = Eigen::Vector3d(k < 2 ? 0.0 : 50.0, 0, 0);
+    f.gnss = fix;
+    const mp::PriorEstimate est = prior.predict(f);
+    rejected.push_back(est.gnss_rejected);
+    reacquired.push_back(est.gnss_reacquired);
+    x.push_back(est.T_map_scan.translation().x());
+    prior.update(f, est, est.T_map_scan);
+  }
+  EXPECT_EQ(rejected,
+            (std::vector<bool>{false, false, true, true, false, false, false}));
+  EXPECT_EQ(reacquired,
+            (std::vector<bool>{false, false, false, false, true, false, false}));
+  EXPECT_NEAR(x[3], 0.0, 1e-9); // held at the prediction while rejecting
+  EXPECT_NEAR(x[4], 50.0, 1e-9);
+  EXPECT_NEAR(x[6], 50.0, 1e-9);
+  config.gnss_gate_max_rejections = 0;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
 TEST(Mapper, BadInputGivesDocumentedFallbacks)
 {
   mp::MapperConfig config;

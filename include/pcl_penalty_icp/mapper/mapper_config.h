@@ -80,6 +80,10 @@ struct MapperConfig
   /// A fix farther than this many sigmas (+1 m) from the constant-velocity prediction
   /// is an outlier: no penalty, no increment.
   double gnss_gate_sigmas = 5.0;
+  /// After this many fixes in a row fail the gate the next one is accepted: by then
+  /// the prediction, not the receiver, is the likelier to be wrong (a constant-velocity
+  /// prediction from noisy fixes can run away faster than the gate widens).
+  int gnss_gate_max_rejections = 3;
 
   // --- penalties ---
   AttitudePenaltyConfig attitude; ///< geometry and stddev of the attitude points

@@ -106,6 +106,8 @@ struct PriorEstimate
       translation_source; ///< "gnss", "gnss-increment", "constant-velocity", "none"
   std::string rotation_source; ///< "imu", "imu-increment", "constant-velocity", "none"
   bool gnss_rejected = false;  ///< a fix was there but failed the gate
+  /// The fix failed the gate but was accepted after gnss_gate_max_rejections in a row.
+  bool gnss_reacquired = false;
 };
 
 /** \brief Predicts each scan's pose from the previous estimate, GNSS and IMU.
@@ -157,6 +159,8 @@ private:
   std::optional<io::GnssFix> anchor_fix_;
   Eigen::Isometry3d anchor_pose_ = Eigen::Isometry3d::Identity();
   double last_accepted_fix_stamp_ = -1e300;
+  int rejected_in_row_
+      = 0; ///< usable fixes that failed the gate since the last accepted
 };
 
 } // namespace mapper
