@@ -38,6 +38,14 @@ public:
                  std::size_t stride,
                  std::size_t* indices,
                  float* sqr_distances) const;
+  /** \brief The tree rows within sqrt(`sqr_radius`) of one query (inclusive), at most
+   * `max_nn` (0: all) nearest ones, closest first when `sorted`; returns how many. */
+  std::size_t radiusSearch(const float* xyz,
+                           float sqr_radius,
+                           std::size_t max_nn,
+                           bool sorted,
+                           std::vector<std::size_t>& indices,
+                           std::vector<float>& sqr_distances) const;
 
 private:
   struct Index;
@@ -60,14 +68,20 @@ public:
   /** \brief Index value of a neighbour that was not found. */
   static constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 
-  explicit BatchKdTree(const CloudConstPtr& cloud)
+  /** \brief Builds the tree over the finite points of `cloud`, or of its `indices`
+   * when given (results are still cloud indices). */
+  explicit BatchKdTree(const CloudConstPtr& cloud,
+                       const pcl::IndicesConstPtr& indices = pcl::IndicesConstPtr())
   : cloud_(cloud)
   {
     std::vector<float> xyz;
     if (cloud_) {
-      xyz.reserve(3 * cloud_->size());
-      bool identity = true;
-      for (std::size_t i = 0; i < cloud_->size(); ++i) {
+      const std::size_t n = indices ? indices->size() : cloud_->size();
+      xyz.reserve(3 * n);
+      ids_.reserve(n);
+      bool identity = !indices;
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t i = indices ? static_cast<std::size_t>((*indices)[j]) : j;
         const PointT& p = (*cloud_)[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
           identity = false;
@@ -77,7 +91,7 @@ public:
         ids_.push_back(i);
       }
       if (identity)
-        ids_.clear();
+        ids_ = {};
     }
     tree_ = std::make_unique<FlannKdTree>(std::move(xyz));
   }
@@ -116,6 +130,30 @@ public:
       for (std::size_t r = 0; r < n; ++r)
         for (std::size_t j = 0; j < found_k; ++j)
           indices[r * kk + j] = ids_[indices[r * kk + j]];
+  }
+
+  /** \brief The points within sqrt(`sqr_radius`) of `point` (inclusive; at most
+   * `max_nn` nearest ones, 0: all), closest first when `sorted`, as cloud indices;
+   * returns how many. A non-finite query finds none. */
+  int
+  radiusSearch(const PointT& point,
+               float sqr_radius,
+               unsigned int max_nn,
+               bool sorted,
+               pcl::Indices& indices,
+               std::vector<float>& sqr_distances) const
+  {
+    indices.clear();
+    sqr_distances.clear();
+    if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z))
+      return 0;
+    const float q[3] = {point.x, point.y, point.z};
+    std::vector<std::size_t> rows;
+    tree_->radiusSearch(q, sqr_radius, max_nn, sorted, rows, sqr_distances);
+    indices.resize(rows.size());
+    for (std::size_t j = 0; j < rows.size(); ++j)
+      indices[j] = static_cast<pcl::index_t>(ids_.empty() ? rows[j] : ids_[rows[j]]);
+    return static_cast<int>(indices.size());
   }
 
 private:
