@@ -6,6 +6,7 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/batch_search_provider.h>
 #include <pcl_penalty_icp/correspondence_estimation_omp.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
@@ -223,6 +224,10 @@ protected:
    * (setSearchMethodTarget with force_no_recompute) and it is built on the target:
    * it is then used for the Gaussians and the correspondences. */
   bool usesCallerTree() const;
+  /** \brief With usesCallerTree(): the caller tree's own batch tree when it is a
+   * BatchSearchProvider whose batch tree is built on the target, else null (the
+   * caller tree is then queried one point at a time). */
+  typename BatchTree::ConstPtr callerBatchTree() const;
   /** \brief The batch kd-tree of the target, built once per target. */
   const typename BatchTree::ConstPtr& prepareBatchTree();
   /** \brief Hands Gaussians, penalties and parameters to the built-in estimator. */

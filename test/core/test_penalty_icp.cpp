@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 using namespace pcl_penalty_icp;
 using ppi_test::makeTransform;
 using ppi_test::poseError;
@@ -166,8 +168,7 @@ TEST(PenaltyIcp, TraceHessianAndGaussiansOncePerTarget)
   EXPECT_LT((H - H.transpose()).cwiseAbs().maxCoeff(), 1e-9 * H.cwiseAbs().maxCoeff());
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(H);
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
-  EXPECT_NEAR(
-      icp.getScale(), 1.0 / medianPlaneVariance(*g1), 1e-6 * icp.getScale());
+  EXPECT_NEAR(icp.getScale(), 1.0 / medianPlaneVariance(*g1), 1e-6 * icp.getScale());
 }
 
 namespace {
@@ -224,6 +225,77 @@ TEST(PenaltyIcp, CallerSearchMethodGivesTheSameResult)
     ASSERT_TRUE(own.hasConverged());
     ASSERT_TRUE(shared.hasConverged());
     EXPECT_EQ(shared.getSearchMethodTarget(), tree);
+    EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
+    EXPECT_TRUE(
+        own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));
+  }
+}
+
+namespace {
+/// A caller search method that also provides its batch tree (like the mapper's
+/// CutMapTree); counts its single-point queries.
+class ProvidingTree : public pcl::search::KdTree<pcl::PointXYZ>,
+                      public pcl_penalty_icp::BatchSearchProvider<pcl::PointXYZ>
+{
+public:
+  void
+  setInputCloud(const PointCloudConstPtr& cloud,
+                const IndicesConstPtr& indices = IndicesConstPtr()) override
+  {
+    pcl::search::KdTree<pcl::PointXYZ>::setInputCloud(cloud, indices);
+    batch_ = pcl::make_shared<const BatchKdTree<pcl::PointXYZ>>(cloud, indices);
+  }
+  int
+  nearestKSearch(const pcl::PointXYZ& point,
+                 int k,
+                 pcl::Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const override
+  {
+    ++queries;
+    return pcl::search::KdTree<pcl::PointXYZ>::nearestKSearch(
+        point, k, k_indices, k_sqr_distances);
+  }
+  BatchKdTree<pcl::PointXYZ>::ConstPtr
+  batchTree() const override
+  {
+    return batch_;
+  }
+  mutable std::atomic<std::size_t> queries{0};
+
+private:
+  BatchKdTree<pcl::PointXYZ>::ConstPtr batch_;
+};
+} // namespace
+
+// A caller search method that provides a batch tree (BatchSearchProvider) has that
+// tree queried for the Gaussians and the correspondences (not the method itself), and
+// gives the default result.
+TEST(PenaltyIcp, CallerBatchTreeGivesTheSameResult)
+{
+  using P = pcl::PointXYZ;
+  auto tgt = ppi_test::makeScene<P>(0.01, 1);
+  auto src = pcl::make_shared<pcl::PointCloud<P>>();
+  pcl::transformPointCloud(
+      *ppi_test::makeScene<P>(0.01, 2), *src, makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
+  src->push_back(P(NAN, 0, 0));
+  for (auto mode : {CostMode::PointToPlane, CostMode::PointToGaussian}) {
+    PenaltyIterativeClosestPoint<P, P> own, shared;
+    for (auto* icp : {&own, &shared}) {
+      configure<P>(*icp);
+      icp->setCostMode(mode);
+      icp->setInputSource(src);
+      icp->setInputTarget(tgt);
+    }
+    auto tree = pcl::make_shared<ProvidingTree>();
+    tree->setInputCloud(tgt);
+    shared.setSearchMethodTarget(tree, true);
+    pcl::PointCloud<P> out;
+    own.align(out);
+    shared.align(out);
+    ASSERT_TRUE(own.hasConverged());
+    ASSERT_TRUE(shared.hasConverged());
+    EXPECT_EQ(shared.getSearchMethodTarget(), tree);
+    EXPECT_EQ(tree->queries.load(), 0u);
     EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
     EXPECT_TRUE(
         own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));

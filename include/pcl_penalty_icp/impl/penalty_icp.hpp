@@ -99,7 +99,9 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareTargetGau
       && target_gaussians_->size() == target_->size())
     return true;
   auto g = pcl::make_shared<PointGaussians>();
-  if (usesCallerTree())
+  if (const auto caller_batch = callerBatchTree())
+    computePointGaussians(*target_, *caller_batch, gaussian_params_, *g);
+  else if (usesCallerTree())
     computePointGaussians(*target_, *tree_, gaussian_params_, *g);
   else
     computePointGaussians(*target_, *prepareBatchTree(), gaussian_params_, *g);
@@ -113,6 +115,24 @@ bool
 PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::usesCallerTree() const
 {
   return this->force_no_recompute_ && tree_ && tree_->getInputCloud() == target_;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+typename PenaltyIterativeClosestPoint<PointSource,
+                                      PointTarget,
+                                      Scalar>::BatchTree::ConstPtr
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::callerBatchTree() const
+{
+  if (!usesCallerTree())
+    return nullptr;
+  const auto* provider
+      = dynamic_cast<const BatchSearchProvider<PointTarget>*>(tree_.get());
+  if (!provider)
+    return nullptr;
+  auto batch = provider->batchTree();
+  if (!batch || batch->getInputCloud() != target_)
+    return nullptr;
+  return batch;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -134,8 +154,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
     // The median is O(n) over the target: compute it once per set of Gaussians, not
     // per align (the mapper re-aligns against the same cut map many times).
     if (target_gaussians_ != median_l1_source_) {
-      median_l1_
-          = target_gaussians_ ? medianPlaneVariance(*target_gaussians_) : 0.0;
+      median_l1_ = target_gaussians_ ? medianPlaneVariance(*target_gaussians_) : 0.0;
       median_l1_source_ = target_gaussians_;
     }
     effective_scale_ = median_l1_ > 0.0 ? 1.0 / median_l1_ : 1.0 / (0.03 * 0.03);
@@ -222,13 +241,15 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
   correspondence_estimation_->setInputTarget(target_);
   // Reuse the target tree Registration::initCompute built (one build per target);
   // our own estimator queries the batch tree instead unless the caller handed over
-  // the search method (setSearchMethodTarget with force_no_recompute).
+  // the search method (setSearchMethodTarget with force_no_recompute); then it
+  // queries that method's own batch tree if it has one (BatchSearchProvider), else
+  // the method itself one point at a time.
   if (tree_ && tree_->getInputCloud() == target_)
     correspondence_estimation_->setSearchMethodTarget(tree_, true);
   if (auto omp = std::dynamic_pointer_cast<
           CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>(
           correspondence_estimation_))
-    omp->setBatchTree(usesCallerTree() ? nullptr : prepareBatchTree());
+    omp->setBatchTree(usesCallerTree() ? callerBatchTree() : prepareBatchTree());
   if (correspondence_estimation_->requiresTargetNormals())
     correspondence_estimation_->setTargetNormals(target_blob);
   for (auto& rej : correspondence_rejectors_) {
