@@ -346,26 +346,64 @@ LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   const double inner = radius - gaussian_params_.radius;
   const double inner2 = radius > 0.0 && inner > 0.0 ? inner * inner : 0.0;
   out.resize(refs.size());
-  const int k = gaussian_params_.k_neighbours;
+  const int k = std::max(gaussian_params_.k_neighbours, 0);
   const float r2
       = gaussian_params_.radius > 0.0 ? std::nextafter(
             static_cast<float>(gaussian_params_.radius * gaussian_params_.radius),
             std::numeric_limits<float>::infinity())
                                       : std::numeric_limits<float>::infinity();
   const auto n = static_cast<std::ptrdiff_t>(refs.size());
-#pragma omp parallel
+  // Pass 1: which points to (re)compute.
+  std::vector<std::uint32_t> around(n, 0);
+  std::vector<char> redo(n, 0);
+#pragma omp parallel for schedule(static) if (n >= detail::kParallelGaussians)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const TargetPoint& tp = targets_[refs[i]];
+    if (tp.final())
+      continue;
+    around[i] = touched(xyz_[tp.point()]);
+    redo[i] = tp.computed_count_ == TargetPoint::kNever
+              || around[i] > tp.computed_count_ + tp.computed_count_ / 4;
+  }
+  std::vector<std::ptrdiff_t> todo;
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    if (redo[i])
+      todo.push_back(i);
+  // Pass 2: their k nearest neighbours within the Gaussian radius, a block of queries
+  // per FLANN call.
+  const CutMapTree::BatchTree::ConstPtr batch = tree.batchTree();
+  const auto m = static_cast<std::ptrdiff_t>(todo.size());
+  const std::ptrdiff_t block = 128;
+#pragma omp parallel if (m >= detail::kParallelGaussians)
   {
-    pcl::Indices idx;
+    std::vector<float> xyz;
+    std::vector<std::size_t> nn;
     std::vector<float> d2;
-#pragma omp for schedule(dynamic, 256)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      TargetPoint& tp = targets_[refs[i]];
-      const Eigen::Vector3f& p = xyz_[tp.point()];
-      const std::uint32_t around = tp.final() ? 0u : touched(p);
-      if (!tp.final()
-          && (tp.computed_count_ == TargetPoint::kNever
-              || around > tp.computed_count_ + tp.computed_count_ / 4)) {
-        const int found = tree.nearestWithin(cloud[i].getVector3fMap(), k, r2, idx, d2);
+    pcl::Indices idx;
+#pragma omp for schedule(dynamic, 1)
+    for (std::ptrdiff_t b = 0; b < m; b += block) {
+      const std::ptrdiff_t end = std::min(m, b + block);
+      xyz.clear();
+      for (std::ptrdiff_t j = b; j < end; ++j) {
+        const pcl::PointXYZ& q = cloud[todo[j]];
+        xyz.insert(xyz.end(), {q.x, q.y, q.z});
+      }
+      const auto rows = static_cast<std::size_t>(end - b);
+      nn.resize(rows * k);
+      d2.resize(rows * k);
+      if (batch)
+        batch->knnSearch(xyz.data(), rows, k, nn.data(), d2.data());
+      else
+        std::fill(d2.begin(), d2.end(), std::numeric_limits<float>::infinity());
+      for (std::ptrdiff_t j = b; j < end; ++j) {
+        const std::ptrdiff_t i = todo[j];
+        const std::size_t* row_nn = nn.data() + (j - b) * k;
+        const float* row_d2 = d2.data() + (j - b) * k;
+        idx.clear();
+        for (int c = 0; c < k && row_d2[c] < r2; ++c) // sorted; npos has +inf
+          idx.push_back(static_cast<pcl::index_t>(row_nn[c]));
+        const int found = static_cast<int>(idx.size());
+        TargetPoint& tp = targets_[refs[i]];
         if (found >= gaussian_params_.min_neighbours) {
           Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
           Eigen::Vector4d mean;
@@ -374,14 +412,16 @@ LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
           tp.setGaussian(g, g.valid && found >= k);
         } else
           tp.setGaussian(PointGaussian(), false);
+        const Eigen::Vector3f& p = xyz_[tp.point()];
         const bool cut
             = radius > 0.0
               && (inner2 == 0.0 || (p.cast<double>() - centre).squaredNorm() > inner2);
-        tp.computed_count_ = cut ? TargetPoint::kNever : around;
+        tp.computed_count_ = cut ? TargetPoint::kNever : around[i];
       }
-      out[i] = tp.gaussian();
     }
   }
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    out[i] = targets_[refs[i]].gaussian();
 }
 
 std::size_t

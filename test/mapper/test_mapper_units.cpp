@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 namespace fs = std::filesystem;
@@ -159,8 +160,45 @@ TEST(CutMapTree, MatchesBruteForce)
       ++within;
     ASSERT_EQ(tree.radiusSearch(p, r, idx, d2), static_cast<int>(within));
     EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
-    const int k = tree.nearestWithin(p.getVector3fMap(), 20, r * r, idx, d2);
-    EXPECT_EQ(k, static_cast<int>(std::min<std::size_t>(20, within)));
+    const int capped = tree.radiusSearch(p, r, idx, d2, 20);
+    ASSERT_EQ(capped, static_cast<int>(std::min<std::size_t>(20, within)));
+    for (int j = 0; j < capped; ++j)
+      EXPECT_FLOAT_EQ(d2[j], all[j].first);
+    // The batch tree (what ICP and the Gaussians query) gives the same neighbours.
+    std::size_t nn[7];
+    float nd2[7];
+    tree.batchTree()->knnSearch(p.data, 1, 7, nn, nd2);
+    EXPECT_EQ(nn[0], static_cast<std::size_t>(all[0].second));
+    for (int j = 0; j < 7; ++j)
+      EXPECT_FLOAT_EQ(nd2[j], all[j].first);
+  }
+  // A non-finite query finds nothing.
+  EXPECT_EQ(tree.nearestKSearch(pcl::PointXYZ(NAN, 0, 0), 3, idx, d2), 0);
+  EXPECT_EQ(tree.radiusSearch(pcl::PointXYZ(0, NAN, 0), 1.0, idx, d2), 0);
+
+  // On a subset (indices, one of them the NaN point): results are cloud indices of the
+  // subset's finite points.
+  auto subset = pcl::make_shared<pcl::Indices>();
+  for (int i = 1; i < 5001; i += 2)
+    subset->push_back(i);
+  subset->push_back(5000);
+  tree.setInputCloud(cloud, subset);
+  EXPECT_EQ(tree.size(), 2500u);
+  EXPECT_EQ(tree.batchTree()->getInputCloud(), cloud);
+  for (int q = 0; q < 50; ++q) {
+    const pcl::PointXYZ p(u(rng), u(rng), u(rng) * 0.2f);
+    float best = std::numeric_limits<float>::infinity();
+    int best_i = -1;
+    for (int i = 1; i < 5000; i += 2) {
+      const float d = ((*cloud)[i].getVector3fMap() - p.getVector3fMap()).squaredNorm();
+      if (d < best) {
+        best = d;
+        best_i = i;
+      }
+    }
+    ASSERT_EQ(tree.nearestKSearch(p, 1, idx, d2), 1);
+    EXPECT_EQ(idx[0], best_i);
+    EXPECT_FLOAT_EQ(d2[0], best);
   }
 }
 
