@@ -8,9 +8,13 @@ namespace mapper {
 CutMap::CutMap(const MapperConfig& config)
 : config_(config)
 {
-  radius_ = config.r_max > 0.0
-                ? std::max(config.r_max - config.rebuild_distance, 0.5 * config.r_max)
-                : 0.0;
+  // Every point used must lie within r_max of the sensor's final pose: the sensor
+  // moves up to rebuild_distance (by the prior) before the next gather, and the final
+  // pose lies within fallback_max_translation of the prior (else it is the prior).
+  radius_ = config.r_max > 0.0 ? std::max(config.r_max - config.rebuild_distance
+                                              - config.fallback_max_translation,
+                                          0.5 * config.r_max)
+                               : 0.0;
 }
 
 bool

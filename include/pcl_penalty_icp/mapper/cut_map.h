@@ -12,10 +12,12 @@ namespace pcl_penalty_icp {
 namespace mapper {
 
 /** \brief Holds the current cut map. The ball is gathered with radius
- * r_max - rebuild_distance around the sensor and rebuilt once the sensor moved more
- * than rebuild_distance from where it was built (or after rebuild_max_scans scans),
- * so every target point used lies within r_max of the sensor while the kd-tree is
- * built once per rebuild, not once per scan. r_max <= 0: the whole map (no cut). */
+ * r_max - rebuild_distance - fallback_max_translation around the sensor (prior) and
+ * rebuilt once the sensor moved more than rebuild_distance from where it was built (or
+ * after rebuild_max_scans scans), so every target point used lies within r_max of the
+ * sensor's final pose (at most fallback_max_translation from the prior) while the
+ * kd-tree is built once per rebuild, not once per scan. r_max <= 0: the whole map (no
+ * cut). */
 class CutMap
 {
 public:

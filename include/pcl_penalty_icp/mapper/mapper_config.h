@@ -47,10 +47,11 @@ struct MapperConfig
   double tile_size = 25.0; ///< m: tiles of the registration points (cut-map gathering)
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
-  /// The ball is gathered with radius r_max - rebuild_distance (97 m). 3 m instead of
-  /// 2: on `lake` one scan in 5 (5 m/s) the rebuild (kd-tree + new Gaussians) came at
-  /// every scan and was about half the time per scan; the mini baseline ATE stayed as
-  /// good (0.16 m vs 0.18 m at 2 m; 0.20 m at 5 m).
+  /// The ball is gathered with radius r_max - rebuild_distance -
+  /// fallback_max_translation (94 m). 3 m instead of 2: on `lake` one scan in 5 (5 m/s)
+  /// the rebuild (kd-tree + new Gaussians) came at every scan and was about half the
+  /// time per scan; the mini baseline ATE stayed as good (0.16 m vs 0.18 m at 2 m; 0.20
+  /// m at 5 m).
   double rebuild_distance = 3.0;
   int rebuild_max_scans = 10;
   int gaussian_k = 20;          ///< neighbours of a registration point's Gaussian
