@@ -134,7 +134,17 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   const Eigen::Isometry3d d = prior.T_map_scan.inverse() * T;
   const double dt = d.translation().norm();
   const double dr = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
-  if (dt > config_.fallback_max_translation || dr > config_.fallback_max_rotation_deg) {
+  // A result that left the prior for the GNSS fix (within 3 sigma of it) is the
+  // penalty pulling back after a stretch of poor fixes, not a divergence.
+  bool agrees_with_fix = false;
+  if (prior.gnss && report.penalties > 0) {
+    const double sigma = std::sqrt(prior.gnss->covariance.trace());
+    agrees_with_fix
+        = (T * extrinsics_.gnss_lever_arm_scan - prior.gnss->position_enu).norm()
+          <= 3.0 * sigma + 0.1;
+  }
+  if ((dt > config_.fallback_max_translation && !agrees_with_fix)
+      || dr > config_.fallback_max_rotation_deg) {
     std::ostringstream os;
     os.precision(3);
     os << "diverged from the prior (" << dt << " m, " << dr << " deg)";

@@ -221,8 +221,12 @@ Prior::predict(const io::Frame& frame)
     const Eigen::Vector3d predicted = cv * extrinsics_.gnss_lever_arm_scan;
     const double sigma = std::sqrt(f.covariance.trace());
     const double age = std::max(0.0, frame.stamp - last_accepted_fix_stamp_);
+    // The prediction is only as good as the fix it last followed: after a stretch of
+    // Single fixes (sigma ~3 m) an RTK fix metres away is the truth coming back, not an
+    // outlier.
+    const double combined = std::hypot(sigma, last_accepted_sigma_);
     const double gate
-        = config_.gnss_gate_sigmas * sigma + 1.0 + 0.5 * std::min(age, 60.0);
+        = config_.gnss_gate_sigmas * combined + 1.0 + 0.5 * std::min(age, 60.0);
     const bool inside = (f.position_enu - predicted).norm() <= gate;
     if (frames_ == 0 || inside
         || rejected_in_row_ + 1 >= config_.gnss_gate_max_rejections) {
@@ -230,6 +234,7 @@ Prior::predict(const io::Frame& frame)
       est.gnss = f;
       est.gnss_reacquired = frames_ > 0 && !inside;
       rejected_in_row_ = 0;
+      last_accepted_sigma_ = sigma;
     } else {
       est.gnss_rejected = true;
       ++rejected_in_row_;

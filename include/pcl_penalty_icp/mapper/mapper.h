@@ -75,7 +75,10 @@ public:
    *    velocity rotation;
    *  - ICP not converged, too few correspondences, or a result farther from the prior
    *    than fallback_max_translation / fallback_max_rotation_deg: the pose is the prior
-   *    and the scan is not inserted (the map is not corrupted).
+   *    and the scan is not inserted (the map is not corrupted). A translation beyond
+   *    the limit that lands within 3 sigma of the GNSS fix is accepted: that is the
+   *    penalty pulling the pose back after poor fixes (the cut map was gathered around
+   *    the prior, so that one scan may use points up to the pull beyond r_max).
    * In Prior mode every scan is inserted at the prior pose. */
   ScanReport process(const io::Frame& frame);
 

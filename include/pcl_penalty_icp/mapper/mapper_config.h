@@ -78,8 +78,10 @@ struct MapperConfig
   /// m: a GNSS fix with a horizontal sigma above this is not used for the translation
   /// increment of the prior (constant velocity instead); it still gives a penalty.
   double prior_gnss_max_sigma = 0.5;
-  /// A fix farther than this many sigmas (+1 m) from the constant-velocity prediction
-  /// is an outlier: no penalty, no increment.
+  /// A fix farther than this many sigmas (+1 m, +0.5 m per second since the last
+  /// accepted fix) from the constant-velocity prediction is an outlier: no penalty, no
+  /// increment. Sigma combines the fix's and the last accepted fix's (the prediction is
+  /// only as good as the fix it last followed).
   double gnss_gate_sigmas = 5.0;
   /// After this many fixes in a row fail the gate the next one is accepted: by then
   /// the prediction, not the receiver, is the likelier to be wrong (a constant-velocity

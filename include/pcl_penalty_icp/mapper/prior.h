@@ -159,6 +159,7 @@ private:
   std::optional<io::GnssFix> anchor_fix_;
   Eigen::Isometry3d anchor_pose_ = Eigen::Isometry3d::Identity();
   double last_accepted_fix_stamp_ = -1e300;
+  double last_accepted_sigma_ = 0.0; ///< m, sqrt(trace) of the last accepted fix
   int rejected_in_row_
       = 0; ///< usable fixes that failed the gate since the last accepted
 };
