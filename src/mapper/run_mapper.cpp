@@ -165,7 +165,8 @@ writeMapperOutputs(const Mapper& mapper,
 
   std::ostringstream csv;
   csv << "index,stamp,points_in_scan,points_in_cut_map,map_size,points_inserted,"
-         "icp_iterations,correspondences,residual_m,scale_per_m2,penalties,cut_map_rebuilt,"
+         "icp_iterations,correspondences,residual_m,scale_per_m2,penalties,cut_map_"
+         "rebuilt,"
          "time_predict_ms,time_register_ms,time_update_ms,time_total_ms,fallback,"
          "skipped,translation_source,rotation_source,reason\n";
   csv << std::setprecision(15);
@@ -175,9 +176,10 @@ writeMapperOutputs(const Mapper& mapper,
     csv << r.index << "," << r.stamp << "," << r.points_in_scan << ","
         << r.points_in_cut_map << "," << r.map_size << "," << r.points_inserted << ","
         << r.icp_iterations << "," << r.correspondences << "," << std::setprecision(6)
-        << r.residual << "," << r.scale << "," << r.penalties << "," << (r.cut_map_rebuilt ? 1 : 0) << ","
-        << r.time_predict_ms << "," << r.time_register_ms << "," << r.time_update_ms
-        << "," << r.time_predict_ms + r.time_register_ms + r.time_update_ms << ","
+        << r.residual << "," << r.scale << "," << r.penalties << ","
+        << (r.cut_map_rebuilt ? 1 : 0) << "," << r.time_predict_ms << ","
+        << r.time_register_ms << "," << r.time_update_ms << ","
+        << r.time_predict_ms + r.time_register_ms + r.time_update_ms << ","
         << (r.fallback ? 1 : 0) << "," << (r.skipped ? 1 : 0) << ","
         << r.translation_source << "," << r.rotation_source << "," << reason << "\n"
         << std::setprecision(15);

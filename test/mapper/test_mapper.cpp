@@ -282,8 +282,9 @@ TEST_F(MiniMapping, RunMapperWritesOutputsAndStopsCleanly)
   EXPECT_TRUE(fs::exists(dir_ / "run2" / "summary.txt"));
 }
 
-// Issue 4 target: at most 48 bytes per map point (the paper: ~76). Measured 40.7 B/point
-// after 12 scans (the map's fixed costs weigh most on a small map; 25-32 on lake).
+// Issue 4 target: at most 48 bytes per map point (the paper: ~76). Measured 40.7
+// B/point after 12 scans (the map's fixed costs weigh most on a small map; 25-32 on
+// lake).
 TEST_F(MiniMapping, MapStaysUnder48BytesPerPoint)
 {
   mp::MapperConfig config;
