@@ -19,16 +19,10 @@ NormalEquations::jacobian(const Eigen::Vector3d& p,
 }
 
 bool
-NormalEquations::addTerm(const Eigen::Vector3d& p,
-                         const Eigen::Vector3d& q,
-                         const Eigen::Vector3d& n,
-                         double w)
+NormalEquations::accumulate(const Vector6d& J, double r, double w)
 {
-  if (!(w > 0.0) || !std::isfinite(w) || !p.allFinite() || !q.allFinite()
-      || !n.allFinite())
+  if (!(w > 0.0) || !std::isfinite(w) || !J.allFinite() || !std::isfinite(r))
     return false;
-  const double r = n.dot(q - p);
-  const Vector6d J = jacobian(p, n, centre_);
   H_.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
   g_ += (w * r) * J;
   cost_ += w * r * r;
@@ -37,22 +31,27 @@ NormalEquations::addTerm(const Eigen::Vector3d& p,
 }
 
 bool
+NormalEquations::addTerm(const Eigen::Vector3d& p,
+                         const Eigen::Vector3d& q,
+                         const Eigen::Vector3d& n,
+                         double w)
+{
+  if (!p.allFinite() || !q.allFinite() || !n.allFinite())
+    return false;
+  return accumulate(jacobian(p, n, centre_), n.dot(q - p), w);
+}
+
+bool
 NormalEquations::addDirectionTerm(const Eigen::Vector3d& d,
                                   const Eigen::Vector3d& d_q,
                                   const Eigen::Vector3d& n,
                                   double w)
 {
-  if (!(w > 0.0) || !std::isfinite(w) || !d.allFinite() || !d_q.allFinite()
-      || !n.allFinite())
+  if (!d.allFinite() || !d_q.allFinite() || !n.allFinite())
     return false;
-  const double r = n.dot(d_q - d);
   Vector6d J = Vector6d::Zero();
   J.head<3>() = d.cross(n);
-  H_.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
-  g_ += (w * r) * J;
-  cost_ += w * r * r;
-  ++terms_;
-  return true;
+  return accumulate(J, n.dot(d_q - d), w);
 }
 
 void

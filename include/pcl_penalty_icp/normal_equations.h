@@ -99,6 +99,9 @@ public:
   }
 
 private:
+  /// Adds w r^2 with Jacobian row J (false for non-finite input or w <= 0).
+  bool accumulate(const Vector6d& J, double r, double w);
+
   Eigen::Vector3d centre_;
   Matrix6d H_ = Matrix6d::Zero();
   Vector6d g_ = Vector6d::Zero();
