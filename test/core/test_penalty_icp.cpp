@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <atomic>
 
 using namespace pcl_penalty_icp;
@@ -199,6 +201,42 @@ alignDegenerate(const typename pcl::PointCloud<P>::Ptr& tgt,
 }
 } // namespace
 
+namespace {
+// Aligns src to tgt in both cost modes, once with the ICP's own trees and once with a
+// caller search method of type Tree (force_no_recompute), and expects the same result.
+template <typename Tree>
+void
+expectCallerTreeGivesOwnResult(
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr& src,
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr& tgt,
+    const std::function<void(const Tree&)>& check = [](const Tree&) {})
+{
+  using P = pcl::PointXYZ;
+  for (auto mode : {CostMode::PointToPlane, CostMode::PointToGaussian}) {
+    PenaltyIterativeClosestPoint<P, P> own, shared;
+    for (auto* icp : {&own, &shared}) {
+      configure<P>(*icp);
+      icp->setCostMode(mode);
+      icp->setInputSource(src);
+      icp->setInputTarget(tgt);
+    }
+    auto tree = pcl::make_shared<Tree>();
+    tree->setInputCloud(tgt);
+    shared.setSearchMethodTarget(tree, true);
+    pcl::PointCloud<P> out;
+    own.align(out);
+    shared.align(out);
+    ASSERT_TRUE(own.hasConverged());
+    ASSERT_TRUE(shared.hasConverged());
+    EXPECT_EQ(shared.getSearchMethodTarget(), tree);
+    check(*tree);
+    EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
+    EXPECT_TRUE(
+        own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));
+  }
+}
+} // namespace
+
 // A search method handed over with force_no_recompute (the mapper's shared tree) is
 // used for the Gaussians and the correspondences, and gives the batch tree's result.
 TEST(PenaltyIcp, CallerSearchMethodGivesTheSameResult)
@@ -208,27 +246,7 @@ TEST(PenaltyIcp, CallerSearchMethodGivesTheSameResult)
   auto src = pcl::make_shared<pcl::PointCloud<P>>();
   pcl::transformPointCloud(
       *ppi_test::makeScene<P>(0.01, 2), *src, makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
-  for (auto mode : {CostMode::PointToPlane, CostMode::PointToGaussian}) {
-    PenaltyIterativeClosestPoint<P, P> own, shared;
-    for (auto* icp : {&own, &shared}) {
-      configure<P>(*icp);
-      icp->setCostMode(mode);
-      icp->setInputSource(src);
-      icp->setInputTarget(tgt);
-    }
-    auto tree = pcl::make_shared<pcl::search::KdTree<P>>();
-    tree->setInputCloud(tgt);
-    shared.setSearchMethodTarget(tree, true);
-    pcl::PointCloud<P> out;
-    own.align(out);
-    shared.align(out);
-    ASSERT_TRUE(own.hasConverged());
-    ASSERT_TRUE(shared.hasConverged());
-    EXPECT_EQ(shared.getSearchMethodTarget(), tree);
-    EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
-    EXPECT_TRUE(
-        own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));
-  }
+  expectCallerTreeGivesOwnResult<pcl::search::KdTree<P>>(src, tgt);
 }
 
 namespace {
@@ -278,28 +296,8 @@ TEST(PenaltyIcp, CallerBatchTreeGivesTheSameResult)
   pcl::transformPointCloud(
       *ppi_test::makeScene<P>(0.01, 2), *src, makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
   src->push_back(P(NAN, 0, 0));
-  for (auto mode : {CostMode::PointToPlane, CostMode::PointToGaussian}) {
-    PenaltyIterativeClosestPoint<P, P> own, shared;
-    for (auto* icp : {&own, &shared}) {
-      configure<P>(*icp);
-      icp->setCostMode(mode);
-      icp->setInputSource(src);
-      icp->setInputTarget(tgt);
-    }
-    auto tree = pcl::make_shared<ProvidingTree>();
-    tree->setInputCloud(tgt);
-    shared.setSearchMethodTarget(tree, true);
-    pcl::PointCloud<P> out;
-    own.align(out);
-    shared.align(out);
-    ASSERT_TRUE(own.hasConverged());
-    ASSERT_TRUE(shared.hasConverged());
-    EXPECT_EQ(shared.getSearchMethodTarget(), tree);
-    EXPECT_EQ(tree->queries.load(), 0u);
-    EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
-    EXPECT_TRUE(
-        own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));
-  }
+  expectCallerTreeGivesOwnResult<ProvidingTree>(
+      src, tgt, [](const ProvidingTree& tree) { EXPECT_EQ(tree.queries.load(), 0u); });
 }
 
 TEST(PenaltyIcp, SinglePlaneWithAndWithoutGnss)
