@@ -30,36 +30,9 @@ include(CMakePackageConfigHelpers)
 set(PPI_WARNINGS -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 
 # ---------------------------------------------------------------------------
-# Registration library (the part a PCL user takes alone): PCL, Eigen, FLANN.
-add_library(pcl_penalty_icp
-  src/penalty.cpp
-  src/robust_kernel.cpp
-  src/normal_equations.cpp
-  src/batch_kd_tree.cpp
-  src/target_gaussians.cpp
-  src/transformation_estimation_point_to_gaussian.cpp
-  src/penalty_icp.cpp)
-add_library(pcl_penalty_icp::pcl_penalty_icp ALIAS pcl_penalty_icp)
-target_include_directories(pcl_penalty_icp PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(pcl_penalty_icp PUBLIC
-  pcl_common pcl_kdtree pcl_search pcl_features pcl_registration Eigen3::Eigen)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(pcl_penalty_icp PUBLIC OpenMP::OpenMP_CXX)
-endif()
-# src/batch_kd_tree.cpp instantiates a FLANN index, whose (unused) save/load code
-# calls LZ4; Debian's libflann_cpp does not carry that dependency.
-find_library(PPI_LZ4_LIBRARY NAMES lz4 REQUIRED)
-target_link_libraries(pcl_penalty_icp PRIVATE ${PPI_LZ4_LIBRARY})
-target_compile_options(pcl_penalty_icp PRIVATE ${PPI_WARNINGS})
-target_compile_features(pcl_penalty_icp PUBLIC cxx_std_17)
-set_target_properties(pcl_penalty_icp PROPERTIES EXPORT_NAME pcl_penalty_icp)
-set(PPI_EXPORTED_TARGETS pcl_penalty_icp)
-
-# ---------------------------------------------------------------------------
-# The other libraries (io, sim, mapper, eval) each live in their own folder.
-foreach(module io sim mapper eval)
+# The libraries, each in its own folder: registration (PCL, Eigen, FLANN only), io,
+# sim (uses io), mapper (uses registration and io), eval (uses io).
+foreach(module registration io sim mapper eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()
@@ -79,11 +52,6 @@ endif()
 # ---------------------------------------------------------------------------
 # Install and export: find_package(pcl_penalty_icp) gives pcl_penalty_icp::<target>.
 install(DIRECTORY include/pcl_penalty_icp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS ${PPI_EXPORTED_TARGETS}
-  EXPORT pcl_penalty_icpTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT pcl_penalty_icpTargets
   NAMESPACE pcl_penalty_icp::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_penalty_icp)

@@ -15,7 +15,7 @@ endif()
 target_compile_options(bench_simulator PRIVATE ${PPI_WARNINGS})
 
 # ---------------------------------------------------------------------------
-# Evaluation benchmarks (issue 6).
+# Evaluation benchmarks.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   # micro_benchmarks: Google Benchmark timings of the registration hot paths.

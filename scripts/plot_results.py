@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots of the evaluation outputs (issue 6), written as PNGs plus a one-page report.
+"""Plots of the evaluation outputs, written as PNGs plus a one-page report.
 
 Reads only files the benchmarks write:
   --paper DIR.. bench_paper's --out folder(s): bench_paper.csv, bench_paper.md,
@@ -99,7 +99,7 @@ def open_straight(data_dirs, preset):
 
 
 def acceptance(rows, preset):
-    """Markdown list: issue 6's acceptance figures for one preset, from bench_paper.csv
+    """Markdown list: the acceptance figures for one preset, from bench_paper.csv
     rows (None when a configuration is missing)."""
     by = {r["mode"]: r for r in rows if r["preset"] == preset}
     if not all(m in by for m in MODES):
@@ -120,7 +120,7 @@ def acceptance(rows, preset):
     r_pri_crisp = ratio(pen["thickness_m"], pri["thickness_m"])
     r_pitch = ratio(pen["pitch_rms_open_deg"], gnss["pitch_rms_open_deg"])
     return "\n".join([
-        f"Acceptance figures of issue 6 ({preset}):",
+        f"Acceptance figures ({preset}):",
         "",
         f"- penalty ATE <= 1.5x prior: {pen['ate_m']:.2f} m vs {pri['ate_m']:.2f} m "
         f"(x{r_prior:.2f}): {verdict(r_prior <= 1.5)}",

@@ -5,8 +5,9 @@
  *
  * Each term is a weighted projected residual r = n^T e, e = q - p, with p the current
  * (transformed) source point. The increment x = [omega; t] moves p to
- * c + R(omega) (p - c) + t, i.e. it rotates about a local centre c (METHOD.md:
- * linearise around the scan centroid, not the map origin). To first order r(x) = r - J
+ * c + R(omega) (p - c) + t, i.e. it rotates about a local centre c (the scan
+ * centroid, not the map origin: far from the origin, rotation and translation would be
+ * nearly collinear and the system badly conditioned). To first order r(x) = r - J
  * x with J = [((p - c) x n)^T, n^T], so the Gauss-Newton step solves (sum w J^T J) x =
  * sum w J^T r.
  */

@@ -6,7 +6,6 @@
  */
 #pragma once
 
-#include <pcl_penalty_icp/batch_search_provider.h>
 #include <pcl_penalty_icp/correspondence_estimation_omp.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
@@ -15,6 +14,7 @@
 
 #include <pcl/registration/icp.h>
 
+#include <limits>
 #include <vector>
 
 namespace pcl_penalty_icp {
@@ -87,6 +87,20 @@ public:
   /** \brief Caller-supplied target Gaussians, one per target point (call after
    * setInputTarget). A size mismatch is reported at align() and fails it. */
   void setTargetGaussians(const PointGaussiansConstPtr& gaussians);
+
+  /** \brief A caller's neighbour search built on the target (e.g. a map that keeps
+   * its kd-tree between scans), used for the target Gaussians and the correspondences
+   * while its input cloud is the target; null drops it. Registration's own kd-tree of
+   * the target is then not built (force_no_recompute), so getFitnessScore() below
+   * answers through the same search. */
+  void setTargetSearch(const typename BatchSearch<PointTarget>::ConstPtr& search);
+
+  /** \brief pcl::Registration::getFitnessScore (mean squared distance of the aligned
+   * source points to their nearest target points, those within `max_range`), through
+   * the target search used by align(); non-finite source points are skipped.
+   * std::numeric_limits<double>::max() when no point counts. */
+  double getFitnessScore(double max_range = std::numeric_limits<double>::max());
+  using Base::getFitnessScore;
   /** \brief The target Gaussians in use (computed or supplied); may be null before
    * the first align(). */
   PointGaussiansConstPtr
@@ -219,24 +233,26 @@ protected:
 
   /** \brief Computes the target Gaussians if the target changed; false on failure. */
   bool prepareTargetGaussians();
-  using BatchTree = BatchKdTree<PointTarget>;
+  using Search = BatchSearch<PointTarget>;
+  using CorrespondenceEstimator
+      = CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>;
   /** \brief True when the caller handed over the target search method
-   * (setSearchMethodTarget with force_no_recompute) and it is built on the target:
-   * it is then used for the Gaussians and the correspondences. */
+   * (setSearchMethodTarget with force_no_recompute) and it is built on the target. */
   bool usesCallerTree() const;
-  /** \brief With usesCallerTree(): the caller tree's own batch tree when it is a
-   * BatchSearchProvider whose batch tree is built on the target, else null (the
-   * caller tree is then queried one point at a time). */
-  typename BatchTree::ConstPtr callerBatchTree() const;
-  /** \brief The batch kd-tree of the target, built once per target. */
-  const typename BatchTree::ConstPtr& prepareBatchTree();
+  /** \brief The one search of the target behind the Gaussians and the correspondences:
+   * the caller's (setTargetSearch) while it is built on the target; else the caller's
+   * search method (usesCallerTree()), one query at a time; else a BatchKdTree of the
+   * target, built once per target. */
+  typename Search::ConstPtr targetSearch();
   /** \brief Hands Gaussians, penalties and parameters to the built-in estimator. */
   void configureEstimator();
   /** \brief Fails align(): PCL_ERROR, converged_ = false, output = guess applied. */
   void fail(PointCloudSource& output, const Matrix4& guess, const char* why);
 
   typename Estimator::Ptr estimator_;
-  typename BatchTree::ConstPtr batch_tree_;
+  typename CorrespondenceEstimator::Ptr correspondence_omp_;
+  typename Search::ConstPtr caller_search_;
+  typename BatchKdTree<PointTarget>::ConstPtr batch_tree_;
   PointGaussiansConstPtr target_gaussians_;
   PointGaussiansConstPtr source_gaussians_;
   bool target_gaussians_dirty_ = true;

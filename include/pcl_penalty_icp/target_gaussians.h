@@ -5,7 +5,7 @@
  */
 #pragma once
 
-#include <pcl_penalty_icp/correspondence_estimation_omp.h>
+#include <pcl_penalty_icp/search/batch_kd_tree.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/memory.h>
@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include <type_traits>
 #include <vector>
 
 namespace pcl_penalty_icp {
@@ -36,7 +37,7 @@ using PointGaussiansConstPtr = pcl::shared_ptr<const PointGaussians>;
 
 /** \brief How neighbourhoods are chosen and eigenvalues clamped.
  *
- * Clamp (METHOD.md section 1): a perfectly flat neighbourhood has l1 = 0, which would
+ * Clamp: a perfectly flat neighbourhood has l1 = 0, which would
  * give an infinite weight 1/l1. Every eigenvalue is raised to
  * max(min_eigenvalue, min_eigenvalue_ratio * l3): the first bounds the weight of a
  * perfect plane (default (1 cm)^2, i.e. at most 1e4 m^-2), the second keeps the
@@ -61,21 +62,23 @@ PointGaussian gaussianFromNormal(const Eigen::Vector3f& normal,
                                  double normal_variance,
                                  double tangent_variance);
 
-/** \brief Computes one Gaussian per point of `cloud` from its neighbourhood in `tree`
- * (a pcl::KdTreeFLANN or pcl::search::Search built on `cloud`), in parallel with
- * OpenMP. Non-finite points get invalid ones. */
-template <typename PointT, typename SearchT>
+/** \brief Computes one Gaussian per point of `cloud` from its k nearest neighbours in
+ * `search` (built on `cloud`), a block of points per query, in parallel with OpenMP.
+ * Non-finite points get invalid ones. */
+template <typename PointT>
 void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
-                           const SearchT& tree,
+                           const BatchSearch<PointT>& search,
                            const GaussianEstimationParams& params,
                            PointGaussians& out);
 
-/** \brief Same with a BatchKdTree built on `cloud`: one FLANN call per block of
- * points instead of one per point (same neighbourhoods; ~3x faster for k = 20 on a
- * 6k-point cloud). */
-template <typename PointT>
+/** \brief Same with a PCL search method built on `cloud` (a pcl::KdTreeFLANN or
+ * pcl::search::Search), queried one point at a time (same neighbourhoods as a
+ * BatchKdTree, ~3x slower for k = 20 on a 6k-point cloud). */
+template <typename PointT,
+          typename SearchT,
+          std::enable_if_t<!std::is_base_of_v<BatchSearch<PointT>, SearchT>, int> = 0>
 void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
-                           const BatchKdTree<PointT>& tree,
+                           const SearchT& tree,
                            const GaussianEstimationParams& params,
                            PointGaussians& out);
 
@@ -89,7 +92,7 @@ void computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& clo
 double medianSmallestEigenvalue(const PointGaussians& gaussians);
 
 /** \brief The map's squared plane thickness, whose inverse is the default scale s of
- * eq. 7 (METHOD.md: s = 1/l1, the inverse variance of a point's distance to its local
+ * eq. 7 (s = 1/l1, the inverse variance of a point's distance to its local
  * plane): the median l1 over the planar Gaussians (l1 < planar_ratio * l2).
  *
  * Only planar neighbourhoods measure plane thickness: in a forest most Gaussians sit on

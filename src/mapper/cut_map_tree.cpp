@@ -8,11 +8,9 @@ namespace mapper {
 
 void
 CutMapTree::setInputCloud(const PointCloudConstPtr& cloud,
-                          const IndicesConstPtr& indices)
+                          const pcl::IndicesConstPtr& indices)
 {
-  // Not Base::setInputCloud: that would build the pcl::KdTreeFLANN as well.
   input_ = cloud;
-  indices_ = indices;
   batch_.reset();
   if (cloud)
     batch_ = pcl::make_shared<const BatchTree>(cloud, indices);
@@ -58,7 +56,7 @@ CutMapTree::radiusSearch(const pcl::PointXYZ& point,
   return batch_->radiusSearch(point,
                               static_cast<float>(radius * radius),
                               max_nn,
-                              sorted_results_,
+                              true,
                               k_indices,
                               k_sqr_distances);
 }

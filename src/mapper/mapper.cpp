@@ -103,7 +103,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   if (cut_->update(*map_, sensor)) {
     report.cut_map_rebuilt = true;
     icp_->setInputTarget(cut_->cloud());
-    icp_->setSearchMethodTarget(cut_->tree(), true);
+    icp_->setTargetSearch(cut_->tree()->batchTree());
   }
   icp_->setTargetGaussians(cut_->gaussians());
   report.points_in_cut_map = cut_->size();

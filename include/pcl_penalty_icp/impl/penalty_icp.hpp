@@ -17,8 +17,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::
   reg_name_ = "PenaltyIterativeClosestPoint";
   estimator_ = pcl::make_shared<Estimator>();
   transformation_estimation_ = estimator_;
-  correspondence_estimation_ = pcl::make_shared<
-      CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>();
+  correspondence_omp_ = pcl::make_shared<CorrespondenceEstimator>();
+  correspondence_estimation_ = correspondence_omp_;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -49,6 +49,16 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setInputTarget(
   target_gaussians_supplied_ = false;
   target_gaussians_.reset();
   batch_tree_.reset();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setTargetSearch(
+    const typename Search::ConstPtr& search)
+{
+  caller_search_ = search;
+  if (search)
+    this->force_no_recompute_ = true;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -99,12 +109,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareTargetGau
       && target_gaussians_->size() == target_->size())
     return true;
   auto g = pcl::make_shared<PointGaussians>();
-  if (const auto caller_batch = callerBatchTree())
-    computePointGaussians(*target_, *caller_batch, gaussian_params_, *g);
-  else if (usesCallerTree())
-    computePointGaussians(*target_, *tree_, gaussian_params_, *g);
-  else
-    computePointGaussians(*target_, *prepareBatchTree(), gaussian_params_, *g);
+  computePointGaussians(*target_, *targetSearch(), gaussian_params_, *g);
   target_gaussians_ = g;
   target_gaussians_dirty_ = false;
   return true;
@@ -118,30 +123,18 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::usesCallerTree()
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
-typename PenaltyIterativeClosestPoint<PointSource,
-                                      PointTarget,
-                                      Scalar>::BatchTree::ConstPtr
-PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::callerBatchTree() const
+typename PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::Search::
+    ConstPtr
+    PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::targetSearch()
 {
-  if (!usesCallerTree())
-    return nullptr;
-  const auto* provider
-      = dynamic_cast<const BatchSearchProvider<PointTarget>*>(tree_.get());
-  if (!provider)
-    return nullptr;
-  auto batch = provider->batchTree();
-  if (!batch || batch->getInputCloud() != target_)
-    return nullptr;
-  return batch;
-}
-
-template <typename PointSource, typename PointTarget, typename Scalar>
-const typename PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::
-    BatchTree::ConstPtr&
-    PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareBatchTree()
-{
+  if (caller_search_ && caller_search_->getInputCloud() == target_)
+    return caller_search_;
+  if (usesCallerTree()) {
+    using Wrapped = SearchMethodBatch<PointTarget, pcl::search::KdTree<PointTarget>>;
+    return pcl::make_shared<const Wrapped>(tree_, target_);
+  }
   if (!batch_tree_ || batch_tree_->getInputCloud() != target_)
-    batch_tree_ = pcl::make_shared<const BatchTree>(target_);
+    batch_tree_ = pcl::make_shared<const BatchKdTree<PointTarget>>(target_);
   return batch_tree_;
 }
 
@@ -239,17 +232,13 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     pcl::toPCLPointCloud2(*target_, *target_blob);
 
   correspondence_estimation_->setInputTarget(target_);
-  // Reuse the target tree Registration::initCompute built (one build per target);
-  // our own estimator queries the batch tree instead unless the caller handed over
-  // the search method (setSearchMethodTarget with force_no_recompute); then it
-  // queries that method's own batch tree if it has one (BatchSearchProvider), else
-  // the method itself one point at a time.
+  // A replaced (PCL) estimator, and reciprocal searches, reuse the target tree
+  // Registration::initCompute built (one build per target); ours queries the same
+  // search as the target Gaussians.
   if (tree_ && tree_->getInputCloud() == target_)
     correspondence_estimation_->setSearchMethodTarget(tree_, true);
-  if (auto omp = std::dynamic_pointer_cast<
-          CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>>(
-          correspondence_estimation_))
-    omp->setBatchTree(usesCallerTree() ? callerBatchTree() : prepareBatchTree());
+  if (correspondence_estimation_ == correspondence_omp_)
+    correspondence_omp_->setBatchSearch(targetSearch());
   if (correspondence_estimation_->requiresTargetNormals())
     correspondence_estimation_->setTargetNormals(target_blob);
   for (auto& rej : correspondence_rejectors_) {
@@ -368,6 +357,36 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
   }
   output = *input_;
   this->transformCloud(*input_, output, final_transformation_);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+double
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::getFitnessScore(
+    double max_range)
+{
+  if (!input_ || !target_ || target_->empty())
+    return std::numeric_limits<double>::max();
+  PointCloudSource aligned = *input_; // transformCloud writes over a sized cloud
+  this->transformCloud(*input_, aligned, final_transformation_);
+  std::vector<float> xyz;
+  xyz.reserve(3 * aligned.size());
+  for (const auto& p : aligned)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      xyz.insert(xyz.end(), {p.x, p.y, p.z});
+  const std::size_t n = xyz.size() / 3;
+  std::vector<std::size_t> nn(n);
+  std::vector<float> d2(n);
+  targetSearch()->knnSearch(xyz.data(), n, 1, nn.data(), d2.data());
+  double sum = 0.0;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    // Squared distance against max_range, as pcl::Registration compares them.
+    if (nn[i] != Search::npos && d2[i] <= max_range) {
+      sum += d2[i];
+      ++used;
+    }
+  return used > 0 ? sum / static_cast<double>(used)
+                  : std::numeric_limits<double>::max();
 }
 
 } // namespace pcl_penalty_icp

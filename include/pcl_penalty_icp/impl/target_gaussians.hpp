@@ -2,6 +2,9 @@
 
 #include <pcl/common/centroid.h>
 
+#include <pcl_penalty_icp/search/search_method_batch.h>
+
+#include <algorithm>
 #include <cmath>
 
 namespace pcl_penalty_icp {
@@ -55,37 +58,10 @@ isFinitePoint(const PointT& p)
 
 } // namespace detail
 
-template <typename PointT, typename SearchT>
-void
-computePointGaussians(const pcl::PointCloud<PointT>& cloud,
-                      const SearchT& tree,
-                      const GaussianEstimationParams& params,
-                      PointGaussians& out)
-{
-  out.assign(cloud.size(), PointGaussian());
-  const int k = std::max(params.k_neighbours, 1);
-  const auto n = static_cast<std::ptrdiff_t>(cloud.size());
-#pragma omp parallel if (n >= detail::kParallelGaussians)
-  {
-    pcl::Indices nn;
-    std::vector<float> d2;
-#pragma omp for schedule(dynamic, 256)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      const PointT& p = cloud[i];
-      if (!detail::isFinitePoint(p))
-        continue;
-      const int found = tree.nearestKSearch(p, k, nn, d2);
-      if (found > 0)
-        out[i] = detail::gaussianFromNeighbours(
-            cloud, p, nn.data(), d2.data(), found, params);
-    }
-  }
-}
-
 template <typename PointT>
 void
 computePointGaussians(const pcl::PointCloud<PointT>& cloud,
-                      const BatchKdTree<PointT>& tree,
+                      const BatchSearch<PointT>& search,
                       const GaussianEstimationParams& params,
                       PointGaussians& out)
 {
@@ -112,13 +88,33 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
       }
       nn.resize(row.size() * k);
       d2.resize(row.size() * k);
-      tree.knnSearch(xyz.data(), row.size(), k, nn.data(), d2.data());
-      const int found = static_cast<int>(std::min<std::size_t>(k, tree.size()));
-      for (std::size_t r = 0; r < row.size(); ++r)
+      search.knnSearch(xyz.data(), row.size(), k, nn.data(), d2.data());
+      for (std::size_t r = 0; r < row.size(); ++r) {
+        const std::size_t* row_nn = nn.data() + r * k;
+        // Neighbours come closest first; those not found are npos, at the end.
+        const int found = static_cast<int>(
+            std::find(row_nn, row_nn + k, BatchSearch<PointT>::npos) - row_nn);
         out[row[r]] = detail::gaussianFromNeighbours(
-            cloud, cloud[row[r]], nn.data() + r * k, d2.data() + r * k, found, params);
+            cloud, cloud[row[r]], row_nn, d2.data() + r * k, found, params);
+      }
     }
   }
+}
+
+template <typename PointT,
+          typename SearchT,
+          std::enable_if_t<!std::is_base_of_v<BatchSearch<PointT>, SearchT>, int>>
+void
+computePointGaussians(const pcl::PointCloud<PointT>& cloud,
+                      const SearchT& tree,
+                      const GaussianEstimationParams& params,
+                      PointGaussians& out)
+{
+  // Not owned: `tree` outlives the call.
+  const SearchMethodBatch<PointT, SearchT> search(
+      pcl::shared_ptr<const SearchT>(&tree, [](const SearchT*) {}), nullptr);
+  computePointGaussians(
+      cloud, static_cast<const BatchSearch<PointT>&>(search), params, out);
 }
 
 template <typename PointT>

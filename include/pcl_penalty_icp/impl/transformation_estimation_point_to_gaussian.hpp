@@ -52,7 +52,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   };
 
   // Linearisation centre: the mean of the matched (transformed) source points, else
-  // of the penalties' scan points (METHOD.md: never the map origin).
+  // of the penalties' scan points (never the map origin, which can lie kilometres
+  // away).
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   std::size_t nc = 0;
   for (const Pair& pr : pairs) {

@@ -39,7 +39,7 @@ public:
   {
     return cloud_;
   }
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr
+  CutMapTree::ConstPtr
   tree() const
   {
     return tree_;

@@ -167,7 +167,7 @@ TEST(TargetGaussians, BatchCorrespondencesMatchPcl)
     ce.setInputSource(src);
     ce.setInputTarget(tgt);
     if (variant == 1)
-      ce.setBatchTree(pcl::make_shared<const BatchKdTree<pcl::PointXYZ>>(tgt));
+      ce.setBatchSearch(pcl::make_shared<const BatchKdTree<pcl::PointXYZ>>(tgt));
     if (variant == 2) {
       auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
       tree->setInputCloud(tgt);

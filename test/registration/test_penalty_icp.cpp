@@ -1,6 +1,7 @@
 // PenaltyIterativeClosestPoint: known transforms on analytic surfaces (over point
 // types, noise and cost modes), drop-in use through pcl::Registration, degenerate
 // geometry with and without GNSS, bad input, diagnostics.
+#include "icp_test_util.h"
 #include "surfaces.h"
 
 #include <pcl_penalty_icp/penalty_icp.h>
@@ -11,26 +12,14 @@
 
 #include <gtest/gtest.h>
 
-#include <functional>
-
-#include <atomic>
-
 using namespace pcl_penalty_icp;
+using ppi_test::configure;
 using ppi_test::makeTransform;
+using ppi_test::offsetScene;
 using ppi_test::poseError;
 
 namespace {
 constexpr double kDeg = M_PI / 180.0;
-
-template <typename PointT>
-void
-configure(pcl::Registration<PointT, PointT>& reg)
-{
-  reg.setMaxCorrespondenceDistance(1.5);
-  reg.setMaximumIterations(60);
-  reg.setTransformationEpsilon(1e-9);
-  reg.setEuclideanFitnessEpsilon(1e-12);
-}
 
 // Written against the PCL base class only: the drop-in contract.
 template <typename PointT>
@@ -51,7 +40,7 @@ alignThroughBase(pcl::Registration<PointT, PointT>& reg,
   return reg.getFinalTransformation();
 }
 
-// The guesses of the issue: up to 0.5 m and 5 deg away from the truth.
+// Guesses up to 0.5 m and 5 deg away from the truth.
 std::vector<Eigen::Matrix4f>
 perturbations()
 {
@@ -59,17 +48,6 @@ perturbations()
           makeTransform(0, -5 * kDeg, 0, {0, -0.5, 0}),
           makeTransform(0, 0, 5 * kDeg, {0, 0, 0.5}),
           makeTransform(2.9 * kDeg, 2.9 * kDeg, -2.9 * kDeg, {-0.29, 0.29, -0.29})};
-}
-// Scene 2 (a second noise draw of the target's scene) moved 0.2 m / 0.1 m and
-// 0.05 rad in yaw: the source of the tests that compare two runs of one alignment.
-pcl::PointCloud<pcl::PointXYZ>::Ptr
-offsetScene()
-{
-  auto src = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  pcl::transformPointCloud(*ppi_test::makeScene<pcl::PointXYZ>(0.01, 2),
-                           *src,
-                           makeTransform(0, 0, 0.05, {0.2, 0.1, 0}));
-  return src;
 }
 } // namespace
 
@@ -209,101 +187,6 @@ alignDegenerate(const typename pcl::PointCloud<P>::Ptr& tgt,
   return icp.getFinalTransformation();
 }
 } // namespace
-
-namespace {
-// Aligns src to tgt in both cost modes, once with the ICP's own trees and once with a
-// caller search method of type Tree (force_no_recompute), and expects the same result.
-template <typename Tree>
-void
-expectCallerTreeGivesOwnResult(
-    const pcl::PointCloud<pcl::PointXYZ>::Ptr& src,
-    const pcl::PointCloud<pcl::PointXYZ>::Ptr& tgt,
-    const std::function<void(const Tree&)>& check = [](const Tree&) {})
-{
-  using P = pcl::PointXYZ;
-  for (auto mode : {CostMode::PointToPlane, CostMode::PointToGaussian}) {
-    PenaltyIterativeClosestPoint<P, P> own, shared;
-    for (auto* icp : {&own, &shared}) {
-      configure<P>(*icp);
-      icp->setCostMode(mode);
-      icp->setInputSource(src);
-      icp->setInputTarget(tgt);
-    }
-    auto tree = pcl::make_shared<Tree>();
-    tree->setInputCloud(tgt);
-    shared.setSearchMethodTarget(tree, true);
-    pcl::PointCloud<P> out;
-    own.align(out);
-    shared.align(out);
-    ASSERT_TRUE(own.hasConverged());
-    ASSERT_TRUE(shared.hasConverged());
-    EXPECT_EQ(shared.getSearchMethodTarget(), tree);
-    check(*tree);
-    EXPECT_EQ(own.getTrace().size(), shared.getTrace().size());
-    EXPECT_TRUE(
-        own.getFinalTransformation().isApprox(shared.getFinalTransformation(), 1e-5f));
-  }
-}
-} // namespace
-
-// A search method handed over with force_no_recompute (the mapper's shared tree) is
-// used for the Gaussians and the correspondences, and gives the batch tree's result.
-TEST(PenaltyIcp, CallerSearchMethodGivesTheSameResult)
-{
-  using P = pcl::PointXYZ;
-  auto tgt = ppi_test::makeScene<pcl::PointXYZ>(0.01, 1);
-  auto src = offsetScene();
-  expectCallerTreeGivesOwnResult<pcl::search::KdTree<P>>(src, tgt);
-}
-
-namespace {
-/// A caller search method that also provides its batch tree (like the mapper's
-/// CutMapTree); counts its single-point queries.
-class ProvidingTree : public pcl::search::KdTree<pcl::PointXYZ>,
-                      public pcl_penalty_icp::BatchSearchProvider<pcl::PointXYZ>
-{
-public:
-  void
-  setInputCloud(const PointCloudConstPtr& cloud,
-                const IndicesConstPtr& indices = IndicesConstPtr()) override
-  {
-    pcl::search::KdTree<pcl::PointXYZ>::setInputCloud(cloud, indices);
-    batch_ = pcl::make_shared<const BatchKdTree<pcl::PointXYZ>>(cloud, indices);
-  }
-  int
-  nearestKSearch(const pcl::PointXYZ& point,
-                 int k,
-                 pcl::Indices& k_indices,
-                 std::vector<float>& k_sqr_distances) const override
-  {
-    ++queries;
-    return pcl::search::KdTree<pcl::PointXYZ>::nearestKSearch(
-        point, k, k_indices, k_sqr_distances);
-  }
-  BatchKdTree<pcl::PointXYZ>::ConstPtr
-  batchTree() const override
-  {
-    return batch_;
-  }
-  mutable std::atomic<std::size_t> queries{0};
-
-private:
-  BatchKdTree<pcl::PointXYZ>::ConstPtr batch_;
-};
-} // namespace
-
-// A caller search method that provides a batch tree (BatchSearchProvider) has that
-// tree queried for the Gaussians and the correspondences (not the method itself), and
-// gives the default result.
-TEST(PenaltyIcp, CallerBatchTreeGivesTheSameResult)
-{
-  using P = pcl::PointXYZ;
-  auto tgt = ppi_test::makeScene<pcl::PointXYZ>(0.01, 1);
-  auto src = offsetScene();
-  src->push_back(P(NAN, 0, 0));
-  expectCallerTreeGivesOwnResult<ProvidingTree>(
-      src, tgt, [](const ProvidingTree& tree) { EXPECT_EQ(tree.queries.load(), 0u); });
-}
 
 TEST(PenaltyIcp, SinglePlaneWithAndWithoutGnss)
 {

@@ -74,9 +74,9 @@ TEST(RealPairs, OutdoorPairWithinReferenceFromPerturbedGuesses)
       makeTransform(5 * kDeg, 0, 0, {0, 0, 0.5}),
       makeTransform(0, 5 * kDeg, 0, {-0.35, -0.35, 0})};
   // The reference is a GICP solution. The Gaussian modes agree with it within the
-  // issue's 2 cm / 0.25 deg (Gaussian-to-Gaussian: 2.03 cm measured, so 2.5 cm);
-  // point-to-plane converges, from every guess, to an optimum 2.2-2.3 cm / 0.28 deg
-  // away from it (measured), so it gets 3 cm / 0.35 deg.
+  // reference's own accuracy, 2 cm / 0.25 deg (Gaussian-to-Gaussian: 2.03 cm measured,
+  // so 2.5 cm); point-to-plane converges, from every guess, to an optimum 2.2-2.3 cm /
+  // 0.28 deg away from it (measured), so it gets 3 cm / 0.35 deg.
   struct Case
   {
     CostMode mode;

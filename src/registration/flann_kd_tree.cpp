@@ -1,4 +1,4 @@
-#include <pcl_penalty_icp/correspondence_estimation_omp.h>
+#include <pcl_penalty_icp/search/flann_kd_tree.h>
 
 #include <flann/flann.hpp>
 
