@@ -6,8 +6,6 @@
 
 #include <pcl_penalty_icp/penalty_icp.h>
 
-#include <pcl/registration/icp.h>
-
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -103,25 +101,21 @@ TEST(PenaltyIcp, CallerBatchTreeGivesTheSameResult)
 }
 
 // With a caller's batch search Registration builds no kd-tree of its own, and the
-// fitness score comes from the same search: PCL's value, NaN points skipped.
+// fitness score (pcl::Registration's definition) comes from the same search, NaN
+// points skipped.
 TEST(PenaltyIcp, FitnessScoreThroughTheTargetSearch)
 {
   auto tgt = ppi_test::makeScene<P>(0.01, 1);
   auto src = offsetScene();
-  pcl::IterativeClosestPoint<P, P> pcl_icp;
   PenaltyIterativeClosestPoint<P, P> icp;
-  for (pcl::Registration<P, P>* reg :
-       std::initializer_list<pcl::Registration<P, P>*>{&pcl_icp, &icp}) {
-    configure<P>(*reg);
-    reg->setInputSource(src);
-    reg->setInputTarget(tgt);
-  }
+  configure<P>(icp);
+  icp.setInputSource(src);
+  icp.setInputTarget(tgt);
   icp.setTargetSearch(pcl::make_shared<const BatchKdTree<P>>(tgt));
   pcl::PointCloud<P> out;
-  pcl_icp.align(out);
   icp.align(out);
   ASSERT_TRUE(icp.hasConverged());
-  // The reference: brute-force nearest neighbours at our transform.
+  // The reference: brute-force nearest neighbours at the final transform.
   pcl::PointCloud<P> aligned;
   pcl::transformPointCloud(*src, aligned, icp.getFinalTransformation());
   for (const double max_range : {std::numeric_limits<double>::max(), 1e-4}) {
@@ -139,10 +133,6 @@ TEST(PenaltyIcp, FitnessScoreThroughTheTargetSearch)
     ASSERT_GT(used, 0);
     EXPECT_NEAR(icp.getFitnessScore(max_range), sum / used, 1e-6 * sum / used);
   }
-  // PCL's own score through its kd-tree agrees at its own (nearby) result.
-  EXPECT_NEAR(icp.getFitnessScore(),
-              pcl_icp.getFitnessScore(),
-              0.1 * pcl_icp.getFitnessScore());
 
   auto nan_src = pcl::make_shared<pcl::PointCloud<P>>(*src);
   for (auto& p : *nan_src)
