@@ -1,10 +1,14 @@
 # pcl_penalty_icp::sim — simulated subarctic forest (world, RS-16 ray caster, GNSS/IMU
 # models, presets); writes datasets only through io's NativeDatasetWriter.
 add_library(pcl_penalty_icp_sim
-  primitives.cpp
+  primitives_intersect.cpp
+  primitives_distance.cpp
+  primitives_bounds.cpp
   terrain.cpp
   route.cpp
   world.cpp
+  world_ray_cast.cpp
+  world_distance.cpp
   world_generator.cpp
   lidar.cpp
   platform.cpp
