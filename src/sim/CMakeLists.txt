@@ -9,6 +9,10 @@ add_library(pcl_penalty_icp_sim
   world.cpp
   world_ray_cast.cpp
   world_distance.cpp
+  route_field.cpp
+  snow_terrain.cpp
+  building_placement.cpp
+  forest_growth.cpp
   world_generator.cpp
   lidar.cpp
   platform.cpp
