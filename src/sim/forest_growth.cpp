@@ -23,21 +23,15 @@ struct TreeShape
 class ForestGrower
 {
 public:
-  ForestGrower(const TreeConfig& config,
-               const Route& route,
-               const Terrain& grid,
-               const RouteField& field,
-               const Terrain& terrain,
-               const std::vector<OrientedBox>& boxes,
-               Rng& rng)
+  ForestGrower(const TreeConfig& config, const ForestSite& site, Rng& rng)
   : config_(config)
-  , route_(route)
-  , grid_(grid)
-  , field_(field)
-  , terrain_(terrain)
-  , boxes_(boxes)
+  , route_(site.route)
+  , grid_(site.grid)
+  , field_(site.field)
+  , terrain_(site.terrain)
+  , boxes_(site.boxes)
   , rng_(rng)
-  , cell_tree_(static_cast<std::size_t>(grid.nx()) * grid.ny(), -1)
+  , cell_tree_(static_cast<std::size_t>(site.grid.nx()) * site.grid.ny(), -1)
   {}
 
   Forest
@@ -213,15 +207,9 @@ ForestGrower::addBranch(const TreeShape& shape,
 } // namespace
 
 Forest
-growForest(const TreeConfig& config,
-           const Route& route,
-           const Terrain& grid,
-           const RouteField& field,
-           const Terrain& terrain,
-           const std::vector<OrientedBox>& boxes,
-           Rng& rng)
+growForest(const TreeConfig& config, const ForestSite& site, Rng& rng)
 {
-  return ForestGrower(config, route, grid, field, terrain, boxes, rng).grow();
+  return ForestGrower(config, site, rng).grow();
 }
 
 } // namespace detail

@@ -87,7 +87,7 @@ generateWorld(const WorldConfig& config, const Route& route, std::uint64_t seed)
 
   Rng tree_rng(subSeed(seed, Stream::Trees));
   Forest forest
-      = growForest(config.trees, route, grid, field, terrain, boxes, tree_rng);
+      = growForest(config.trees, {route, grid, field, terrain, boxes}, tree_rng);
 
   return World(std::move(terrain),
                std::move(forest.trunks),

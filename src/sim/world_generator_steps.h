@@ -51,15 +51,20 @@ struct Forest
   std::vector<Tree> trees;
 };
 
-/// Trees at the density of each leg: one candidate per cell of `grid`, kept out of
-/// the clearing, away from other trunks and from the buildings.
-Forest growForest(const TreeConfig& config,
-                  const Route& route,
-                  const Terrain& grid,
-                  const RouteField& field,
-                  const Terrain& terrain,
-                  const std::vector<OrientedBox>& boxes,
-                  Rng& rng);
+/// What the forest grows around: the route, the flat grid of candidate cells with its
+/// route field, the snow and the buildings to keep clear of.
+struct ForestSite
+{
+  const Route& route;
+  const Terrain& grid;
+  const RouteField& field;
+  const Terrain& terrain;
+  const std::vector<OrientedBox>& boxes;
+};
+
+/// Trees at the density of each leg: one candidate per cell of the site's grid, kept
+/// out of the clearing, away from other trunks and from the buildings.
+Forest growForest(const TreeConfig& config, const ForestSite& site, Rng& rng);
 
 } // namespace detail
 } // namespace sim
