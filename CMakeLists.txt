@@ -87,6 +87,23 @@ install(TARGETS ${PPI_EXPORTED_TARGETS}
 install(EXPORT pcl_penalty_icpTargets
   NAMESPACE pcl_penalty_icp::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_penalty_icp)
+# The package config looks up an imported target when an exported library names it
+# in its link interface: as a PUBLIC dependency, or as a PRIVATE one of a static
+# library (the consumer links it too, as $<LINK_ONLY:...>).
+set(PPI_CONFIG_NEEDS_OPENMP OFF)
+set(PPI_CONFIG_NEEDS_YAMLCPP OFF)
+foreach(lib pcl_penalty_icp pcl_penalty_icp_io pcl_penalty_icp_sim pcl_penalty_icp_mapper
+            pcl_penalty_icp_eval)
+  if(TARGET ${lib})
+    get_target_property(deps ${lib} INTERFACE_LINK_LIBRARIES)
+    if(deps MATCHES "(^|;|:)OpenMP::OpenMP_CXX(>|;|$)")
+      set(PPI_CONFIG_NEEDS_OPENMP ON)
+    endif()
+    if(deps MATCHES "(^|;|:)yaml-cpp(>|;|$)")
+      set(PPI_CONFIG_NEEDS_YAMLCPP ON)
+    endif()
+  endif()
+endforeach()
 configure_package_config_file(cmake/pcl_penalty_icpConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_penalty_icpConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_penalty_icp)
