@@ -26,8 +26,8 @@ run()
                       * Eigen::AngleAxisf(0.03f, Eigen::Vector3f::UnitZ());
   auto source = pcl::make_shared<pcl::PointCloud<P>>();
   pcl::transformPointCloud(*target, *source, T.inverse());
-  pcl_penalty_icp::PenaltyIterativeClosestPoint<P, P>
-      icp; // was pcl::IterativeClosestPoint
+  // Drop-in for pcl::IterativeClosestPoint<P, P>.
+  pcl_penalty_icp::PenaltyIterativeClosestPoint<P, P> icp;
   icp.setInputSource(source);
   icp.setInputTarget(target);
   icp.setMaxCorrespondenceDistance(0.5);

@@ -49,8 +49,9 @@ struct SimulationConfig
   void validate() const;
 };
 
-/** \brief "mini", "lake", "forest" or "skidoo" (see issue 3); throws
- * std::invalid_argument naming the known presets otherwise. */
+/** \brief "mini" (480 m loop), "lake" (0.8 km), "forest" (1.3 km, dense and rough)
+ * or "skidoo" (2 km snowmobile trail, clear GNSS); throws std::invalid_argument
+ * naming the known presets otherwise. */
 SimulationConfig presetConfig(const std::string& name);
 
 /** \brief The names presetConfig() accepts. */
