@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/cost_mode.h>
 #include <pcl_penalty_icp/normal_equations.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
@@ -13,13 +14,6 @@
 #include <pcl/registration/transformation_estimation.h>
 
 namespace pcl_penalty_icp {
-
-/** \brief How a correspondence enters the cost. */
-enum class CostMode {
-  PointToPlane,    ///< eq. 7: s (e^T n1)^2, n1 = smallest eigenvector (or point normal)
-  PointToGaussian, ///< eq. 3: sum_i (e^T n_i)^2 / l_i of the target Gaussian
-  GaussianToGaussian ///< eq. 3 with W = Sigma_q + R Sigma_p R^T
-};
 
 /** \brief Per-step diagnostics of the estimator (the last call). */
 struct EstimateDiagnostics

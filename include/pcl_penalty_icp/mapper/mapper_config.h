@@ -5,9 +5,9 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/cost_mode.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
-#include <pcl_penalty_icp/transformation_estimation_point_to_gaussian.h>
 
 #include <string>
 
