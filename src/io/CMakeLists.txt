@@ -8,6 +8,7 @@ add_library(pcl_penalty_icp_io
   frame_sync.cpp
   atomic_file.cpp
   text_table.cpp
+  csv_table.cpp
   trajectory_io.cpp
   cloud_io.cpp
   gnss_status.cpp
