@@ -15,7 +15,7 @@ endif()
 target_compile_options(bench_simulator PRIVATE ${PPI_WARNINGS})
 
 # ---------------------------------------------------------------------------
-# Evaluation benchmarks (issue 6).
+# Evaluation benchmarks.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   # micro_benchmarks: Google Benchmark timings of the registration hot paths.
@@ -45,7 +45,7 @@ endif()
 
 # bench_basin: robustness basin of every method (outdoor pair + simulated forest pairs).
 if(TARGET pcl_penalty_icp_sim)
-  add_executable(bench_basin bench_basin.cpp)
+  add_executable(bench_basin bench_basin.cpp basin_methods.cpp)
   target_link_libraries(bench_basin PRIVATE pcl_penalty_icp::pcl_penalty_icp
     pcl_penalty_icp::io pcl_penalty_icp::sim pcl_io pcl_filters pcl_features pcl_registration)
   target_compile_options(bench_basin PRIVATE ${PPI_WARNINGS})

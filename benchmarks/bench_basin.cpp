@@ -13,18 +13,16 @@
 //   bench_basin [--translations 0,0.5,1,2] [--rotations 0,5,10,20] [--trials 3]
 //               [--forest-pairs 1] [--methods all|name,...] [--csv bench_basin.csv]
 //               [--max-error-m 0.15] [--max-error-deg 1.0] [--data DIR] [--no-outdoor]
-#include <pcl_penalty_icp/io/atomic_file.h>
-#include <pcl_penalty_icp/penalty_icp.h>
+#include "basin_methods.h"
+
+#include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/sim/lidar.h>
 #include <pcl_penalty_icp/sim/simulation.h>
 
 #include <pcl/common/transforms.h>
-#include <pcl/features/normal_3d_omp.h>
+#include <pcl/console/print.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/registration/gicp.h>
-#include <pcl/registration/icp.h>
-#include <pcl/registration/ndt.h>
 
 #include <algorithm>
 #include <chrono>
@@ -32,8 +30,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <functional>
-#include <memory>
 #include <random>
 #include <set>
 #include <sstream>
@@ -42,32 +38,8 @@
 
 namespace {
 
-using P = pcl::PointXYZ;
-using PN = pcl::PointNormal;
-using Cloud = pcl::PointCloud<P>;
+using namespace bench_basin;
 namespace ppi = pcl_penalty_icp;
-
-struct Pair
-{
-  std::string name;
-  Cloud::Ptr source, target;
-  Eigen::Matrix4f T_ref; ///< T_target_source
-};
-
-struct Options
-{
-  std::vector<double> translations{0.0, 0.5, 1.0, 2.0};
-  std::vector<double> rotations{0.0, 5.0, 10.0, 20.0};
-  int trials = 3;
-  int forest_pairs = 1;
-  std::vector<std::string> methods; // empty: all
-  std::string csv = "bench_basin.csv";
-  std::string data = PPI_SHARED_DATA_DIR;
-  double max_error_m = 0.15, max_error_deg = 1.0;
-  bool outdoor = true;
-  double max_correspondence = 2.0;
-  int iterations = 50;
-};
 
 std::vector<std::string>
 split(const std::string& s)
@@ -92,19 +64,6 @@ voxel(const Cloud::Ptr& in, float leaf)
   return out;
 }
 
-pcl::PointCloud<PN>::Ptr
-withNormals(const Cloud::Ptr& in)
-{
-  pcl::NormalEstimationOMP<P, PN> ne;
-  ne.setInputCloud(in);
-  ne.setKSearch(20);
-  auto out = pcl::make_shared<pcl::PointCloud<PN>>();
-  ne.compute(*out);
-  for (std::size_t i = 0; i < in->size(); ++i)
-    (*out)[i].getVector3fMap() = (*in)[i].getVector3fMap();
-  return out;
-}
-
 /// Keeps points at range in [min_r, max_r] of the scan origin (drops the platform).
 Cloud::Ptr
 rangeCrop(const pcl::PointCloud<pcl::PointXYZI>& in, float min_r, float max_r)
@@ -116,102 +75,6 @@ rangeCrop(const pcl::PointCloud<pcl::PointXYZI>& in, float min_r, float max_r)
       out->push_back(P(p.x, p.y, p.z));
   }
   return out;
-}
-
-/// Aligns from a guess and returns the final T_target_source.
-using Aligner = std::function<Eigen::Matrix4f(const Eigen::Matrix4f& guess)>;
-
-/// The methods, each prepared once per pair (targets, normals, covariances reused).
-std::vector<std::pair<std::string, Aligner>>
-makeMethods(const Pair& pair, const Options& opt)
-{
-  std::vector<std::pair<std::string, Aligner>> m;
-  const double d = opt.max_correspondence;
-  const int it = opt.iterations;
-  using ppi::CostMode;
-  for (auto [mode, label] :
-       {std::pair{CostMode::PointToPlane, "penalty_icp plane"},
-        std::pair{CostMode::PointToGaussian, "penalty_icp gaussian"},
-        std::pair{CostMode::GaussianToGaussian, "penalty_icp g2g"}}) {
-    auto icp = std::make_shared<ppi::PenaltyIterativeClosestPoint<P, P>>();
-    icp->setCostMode(mode);
-    icp->setMaxCorrespondenceDistance(d);
-    icp->setMaximumIterations(it);
-    icp->setTransformationEpsilon(1e-8);
-    icp->setInputSource(pair.source);
-    icp->setInputTarget(pair.target);
-    m.emplace_back(label, [icp](const Eigen::Matrix4f& g) {
-      Cloud o;
-      icp->align(o, g);
-      return icp->getFinalTransformation();
-    });
-  }
-  {
-    auto icp = std::make_shared<pcl::IterativeClosestPoint<P, P>>();
-    icp->setMaxCorrespondenceDistance(d);
-    icp->setMaximumIterations(it);
-    icp->setTransformationEpsilon(1e-8);
-    icp->setInputSource(pair.source);
-    icp->setInputTarget(pair.target);
-    m.emplace_back("pcl::IterativeClosestPoint", [icp](const Eigen::Matrix4f& g) {
-      Cloud o;
-      icp->align(o, g);
-      return icp->getFinalTransformation();
-    });
-  }
-  {
-    auto icp = std::make_shared<pcl::IterativeClosestPointWithNormals<PN, PN>>();
-    icp->setMaxCorrespondenceDistance(d);
-    icp->setMaximumIterations(it);
-    icp->setTransformationEpsilon(1e-8);
-    icp->setInputSource(withNormals(pair.source));
-    icp->setInputTarget(withNormals(pair.target));
-    m.emplace_back("pcl::IterativeClosestPointWithNormals",
-                   [icp](const Eigen::Matrix4f& g) {
-                     pcl::PointCloud<PN> o;
-                     icp->align(o, g);
-                     return icp->getFinalTransformation();
-                   });
-  }
-  {
-    auto icp = std::make_shared<pcl::GeneralizedIterativeClosestPoint<P, P>>();
-    icp->setMaxCorrespondenceDistance(d);
-    icp->setMaximumIterations(it);
-    icp->setTransformationEpsilon(1e-8);
-    icp->setInputSource(pair.source);
-    icp->setInputTarget(pair.target);
-    m.emplace_back("pcl::GeneralizedIterativeClosestPoint",
-                   [icp](const Eigen::Matrix4f& g) {
-                     Cloud o;
-                     icp->align(o, g);
-                     return icp->getFinalTransformation();
-                   });
-  }
-  {
-    auto ndt = std::make_shared<pcl::NormalDistributionsTransform<P, P>>();
-    ndt->setResolution(1.0f);
-    ndt->setStepSize(0.1);
-    ndt->setMaximumIterations(it);
-    ndt->setTransformationEpsilon(1e-4);
-    ndt->setInputSource(pair.source);
-    ndt->setInputTarget(pair.target);
-    m.emplace_back("pcl::NormalDistributionsTransform",
-                   [ndt](const Eigen::Matrix4f& g) {
-                     Cloud o;
-                     ndt->align(o, g);
-                     return ndt->getFinalTransformation();
-                   });
-  }
-  if (opt.methods.empty())
-    return m;
-  std::vector<std::pair<std::string, Aligner>> keep;
-  for (auto& e : m)
-    for (const auto& want : opt.methods)
-      if (e.first.find(want) != std::string::npos) {
-        keep.push_back(e);
-        break;
-      }
-  return keep;
 }
 
 struct Cell
@@ -379,14 +242,21 @@ main(int argc, char** argv)
   }
 
   // Table: per dataset and method, success over the grid (rows: translation).
-  std::ostringstream csv;
-  csv << "dataset,method,translation_m,rotation_deg,trials,successes,success_rate,"
-         "median_ms,mean_error_m,max_error_m,max_error_deg\n";
+  ppi::io::CsvTable csv({"dataset",
+                         "method",
+                         "translation_m",
+                         "rotation_deg",
+                         "trials",
+                         "successes",
+                         "success_rate",
+                         "median_ms",
+                         "mean_error_m",
+                         "max_error_m",
+                         "max_error_deg"});
   for (const auto& c : cells)
-    csv << c.dataset << "," << c.method << "," << c.translation << "," << c.rotation
-        << "," << c.trials << "," << c.successes << ","
-        << double(c.successes) / c.trials << "," << c.median_ms << "," << c.mean_error_m
-        << "," << opt.max_error_m << "," << opt.max_error_deg << "\n";
+    csv.row() << c.dataset << c.method << c.translation << c.rotation << c.trials
+              << c.successes << double(c.successes) / c.trials << c.median_ms
+              << c.mean_error_m << opt.max_error_m << opt.max_error_deg;
   std::printf(
       "\nsuccess rate (%%) over the basin grid, success = error < %.2f m and %.1f "
       "deg; rows translation offset (m), columns rotation offset (deg)\n",
@@ -426,7 +296,7 @@ main(int argc, char** argv)
       std::printf("\n");
     }
   }
-  ppi::io::writeTextAtomically(opt.csv, csv.str());
+  csv.save(opt.csv);
   std::printf("wrote %s\n", opt.csv.c_str());
   return 0;
 }

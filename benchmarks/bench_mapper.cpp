@@ -7,11 +7,11 @@
  * \code
  * bench_mapper --preset lake --every 5 --csv bench_mapper.csv
  * \endcode
- * Targets (issue 4): with the cut, the median time of the last 10% of scans is at most
+ * Targets: with the cut, the median time of the last 10% of scans is at most
  * 1.3x that of the first 10% after the first 50 m, while without it grows; median time
  * per scan under 50 ms (2x the lidar's 10 Hz); at most 48 bytes per map point.
  */
-#include <pcl_penalty_icp/io/atomic_file.h>
+#include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/io/native_dataset.h>
 #include <pcl_penalty_icp/mapper/mapper.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
@@ -185,10 +185,21 @@ main(int argc, char** argv)
             << std::setw(10) << "map pts" << std::setw(7) << "B/pt" << std::setw(4)
             << "fb"
             << "\n";
-  std::ostringstream out;
-  out << "run,index,stamp,distance_m,points_in_scan,points_in_cut_map,map_size,"
-         "icp_iterations,time_predict_ms,time_register_ms,time_update_ms,time_total_ms,"
-         "cpu_ms,cut_map_rebuilt,fallback\n";
+  pcl_penalty_icp::io::CsvTable out({"run",
+                                     "index",
+                                     "stamp",
+                                     "distance_m",
+                                     "points_in_scan",
+                                     "points_in_cut_map",
+                                     "map_size",
+                                     "icp_iterations",
+                                     "time_predict_ms",
+                                     "time_register_ms",
+                                     "time_update_ms",
+                                     "time_total_ms",
+                                     "cpu_ms",
+                                     "cut_map_rebuilt",
+                                     "fallback"});
   for (const Run& run : runs) {
     std::vector<double> t, cut;
     for (const auto& r : run.reports) {
@@ -223,12 +234,12 @@ main(int argc, char** argv)
               << std::setw(4) << run.fallbacks << "\n";
     for (std::size_t i = 0; i < run.reports.size(); ++i) {
       const auto& r = run.reports[i];
-      out << run.label << "," << r.index << "," << std::setprecision(15) << r.stamp
-          << "," << std::setprecision(6) << run.distance[i] << "," << r.points_in_scan
-          << "," << r.points_in_cut_map << "," << r.map_size << "," << r.icp_iterations
-          << "," << r.time_predict_ms << "," << r.time_register_ms << ","
-          << r.time_update_ms << "," << total(r) << "," << r.cpu_ms << ","
-          << (r.cut_map_rebuilt ? 1 : 0) << "," << (r.fallback ? 1 : 0) << "\n";
+      out.row() << run.label << r.index
+                << pcl_penalty_icp::io::CsvTable::digits(r.stamp, 15) << run.distance[i]
+                << r.points_in_scan << r.points_in_cut_map << r.map_size
+                << r.icp_iterations << r.time_predict_ms << r.time_register_ms
+                << r.time_update_ms << total(r) << r.cpu_ms << r.cut_map_rebuilt
+                << r.fallback;
     }
   }
   std::cout
@@ -239,7 +250,7 @@ main(int argc, char** argv)
          "hides: without the cut they grow with the map.\n"
          "targets: ratio <= 1.3 with the cut (grows without), median <= 50 ms, <= 48 "
          "B/point\n";
-  pcl_penalty_icp::io::writeTextAtomically(csv, out.str());
+  out.save(csv);
   std::cout << "wrote " << csv << "\n";
   return 0;
 }

@@ -19,6 +19,7 @@
 #include <pcl_penalty_icp/eval/map_metrics.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
+#include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/io/native_dataset.h>
 #include <pcl_penalty_icp/io/trajectory_io.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
@@ -135,18 +136,23 @@ evaluate(const std::string& run_dir,
                                : std::nan("");
 
   // Per-pose errors for the plots.
-  std::ostringstream e;
-  e << "stamp,distance,position_error,pitch_error_deg,roll_error_deg,z,gt_z\n";
-  e << std::setprecision(16);
+  ppi::io::CsvTable e({"stamp",
+                       "distance",
+                       "position_error",
+                       "pitch_error_deg",
+                       "roll_error_deg",
+                       "z",
+                       "gt_z"},
+                      16);
   const auto pairs = ppi::eval::associateByStamp(est, gt);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& [ie, ig] = pairs[k];
-    e << est[ie].stamp << "," << pitch[k].first << ","
-      << (est[ie].pose.translation() - gt[ig].pose.translation()).norm() << ","
-      << pitch[k].second << "," << roll[k].second << ","
-      << est[ie].pose.translation().z() << "," << gt[ig].pose.translation().z() << "\n";
+    e.row() << est[ie].stamp << pitch[k].first
+            << (est[ie].pose.translation() - gt[ig].pose.translation()).norm()
+            << pitch[k].second << roll[k].second << est[ie].pose.translation().z()
+            << gt[ig].pose.translation().z();
   }
-  ppi::io::writeTextAtomically(run_dir + "/errors.csv", e.str());
+  e.save(run_dir + "/errors.csv");
 
   const std::string map_path = run_dir + "/map.pcd";
   if (fs::exists(map_path)) {
@@ -292,13 +298,16 @@ main(int argc, char** argv)
     return 1;
   }
 
-  const char* header
-      = "preset,mode,route_m,scans,ate_m,ate_max_m,ate_rot_deg,ate_aligned_m,rpe10_m,"
-        "rpe10_deg,rpe100_m,loop_gap_m,loop_gap_z_m,pitch_rms_deg,pitch_rms_open_deg,"
-        "roll_rms_deg,entropy,thickness_m,surface_mean_m,surface_p95_m,time_median_ms,"
-        "time_mean_ms,map_points,bytes_per_point,fallbacks\n";
-  std::ostringstream csv, md;
-  csv << header;
+  ppi::io::CsvTable csv({"preset",         "mode",          "route_m",
+                         "scans",          "ate_m",         "ate_max_m",
+                         "ate_rot_deg",    "ate_aligned_m", "rpe10_m",
+                         "rpe10_deg",      "rpe100_m",      "loop_gap_m",
+                         "loop_gap_z_m",   "pitch_rms_deg", "pitch_rms_open_deg",
+                         "roll_rms_deg",   "entropy",       "thickness_m",
+                         "surface_mean_m", "surface_p95_m", "time_median_ms",
+                         "time_mean_ms",   "map_points",    "bytes_per_point",
+                         "fallbacks"});
+  std::ostringstream md;
   md << "# bench_paper\n\nSimulated presets (every " << opt.every
      << " scans), the four mapper configurations. ATE/RPE/loop gap in m against the "
         "simulator's ground truth; crispness on the map (radius 0.3 m, lower is "
@@ -327,13 +336,12 @@ main(int argc, char** argv)
               "B/pt",
               "fb");
   for (const auto& r : rows) {
-    csv << r.preset << "," << r.mode << "," << r.route_m << "," << r.scans << ","
-        << r.ate << "," << r.ate_max << "," << r.ate_rot << "," << r.ate_aligned << ","
-        << r.rpe10 << "," << r.rpe10_deg << "," << r.rpe100 << "," << r.loop_gap << ","
-        << r.loop_gap_z << "," << r.pitch_rms << "," << r.pitch_rms_open << ","
-        << r.roll_rms << "," << r.entropy << "," << r.thickness << "," << r.surf_mean
-        << "," << r.surf_p95 << "," << r.time_median_ms << "," << r.time_mean_ms << ","
-        << r.map_points << "," << r.bytes_per_point << "," << r.fallbacks << "\n";
+    csv.row() << r.preset << r.mode << r.route_m << r.scans << r.ate << r.ate_max
+              << r.ate_rot << r.ate_aligned << r.rpe10 << r.rpe10_deg << r.rpe100
+              << r.loop_gap << r.loop_gap_z << r.pitch_rms << r.pitch_rms_open
+              << r.roll_rms << r.entropy << r.thickness << r.surf_mean << r.surf_p95
+              << r.time_median_ms << r.time_mean_ms << r.map_points << r.bytes_per_point
+              << r.fallbacks;
     md << "| " << r.preset << " | " << r.mode << " | " << fmt(r.ate) << " | "
        << fmt(r.ate_aligned) << " | " << fmt(r.rpe10) << " | " << fmt(r.rpe100) << " | "
        << fmt(r.loop_gap) << " | " << fmt(r.pitch_rms, 2) << " | "
@@ -361,7 +369,7 @@ main(int argc, char** argv)
         r.bytes_per_point,
         r.fallbacks);
   }
-  ppi::io::writeTextAtomically(opt.out + "/bench_paper.csv", csv.str());
+  csv.save(opt.out + "/bench_paper.csv");
   ppi::io::writeTextAtomically(opt.out + "/bench_paper.md", md.str());
   std::printf("wrote %s/bench_paper.csv and bench_paper.md\n", opt.out.c_str());
   return 0;

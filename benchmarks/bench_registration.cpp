@@ -3,7 +3,7 @@
 // clouds, in one run. Prints a table and writes CSV.
 //
 //   bench_registration [--repeats 5] [--csv bench_registration.csv] [--data DIR]
-#include <pcl_penalty_icp/io/atomic_file.h>
+#include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/penalty_icp.h>
 
 #include <pcl/features/normal_3d_omp.h>
@@ -257,9 +257,16 @@ main(int argc, char** argv)
               "err_m",
               "err_deg",
               "x_vs_GICP");
-  std::ostringstream s;
-  s << "pair,method,src_points,tgt_points,repeats,median_ms,err_m,err_deg,converged,"
-       "speedup_vs_gicp\n";
+  pcl_penalty_icp::io::CsvTable s({"pair",
+                                   "method",
+                                   "src_points",
+                                   "tgt_points",
+                                   "repeats",
+                                   "median_ms",
+                                   "err_m",
+                                   "err_deg",
+                                   "converged",
+                                   "speedup_vs_gicp"});
   for (const auto& r : results) {
     double g = gicp_ms;
     for (const auto& q : results)
@@ -276,13 +283,12 @@ main(int argc, char** argv)
                 r.err_r_deg,
                 speedup,
                 r.converged ? "" : "  (not converged)");
-    s << r.pair << "," << r.method << "," << r.src_points << "," << r.tgt_points << ","
-      << repeats << "," << r.median_ms << "," << r.err_t << "," << r.err_r_deg << ","
-      << (r.converged ? 1 : 0) << "," << speedup << "\n";
+    s.row() << r.pair << r.method << r.src_points << r.tgt_points << repeats
+            << r.median_ms << r.err_t << r.err_r_deg << r.converged << speedup;
   }
   std::printf("(error: outdoor vs outdoor_relative.txt, a GICP reference; bunny vs "
               "pcl::IterativeClosestPoint)\n");
-  pcl_penalty_icp::io::writeTextAtomically(csv, s.str());
+  s.save(csv);
   std::printf("wrote %s\n", csv.c_str());
   return 0;
 }

@@ -5,7 +5,7 @@
 //   bench_simulator [--csv bench_simulator.csv] [--out DIR] [--quick] [--keep]
 //
 // --quick generates only the first 100 written scans of each preset.
-#include <pcl_penalty_icp/io/atomic_file.h>
+#include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 #include <pcl_penalty_icp/sim/simulation.h>
 
@@ -124,8 +124,15 @@ main(int argc, char** argv)
               "scans/s",
               "size_MB",
               "sim_time_s");
-  std::ostringstream s;
-  s << "what,every_n,scans,points,time_s,scans_per_s,size_mb,simulated_s,threads\n";
+  pcl_penalty_icp::io::CsvTable s({"what",
+                                   "every_n",
+                                   "scans",
+                                   "points",
+                                   "time_s",
+                                   "scans_per_s",
+                                   "size_mb",
+                                   "simulated_s",
+                                   "threads"});
   for (const Row& r : rows) {
     const double rate
         = r.what.rfind("raycast", 0) == 0 ? 1.0 / r.seconds : r.scans / r.seconds;
@@ -138,12 +145,11 @@ main(int argc, char** argv)
                 rate,
                 r.megabytes,
                 r.sim_seconds);
-    s << r.what << "," << r.every_n << "," << r.scans << "," << r.points << ","
-      << r.seconds << "," << rate << "," << r.megabytes << "," << r.sim_seconds << ","
-      << threads << "\n";
+    s.row() << r.what << r.every_n << r.scans << r.points << r.seconds << rate
+            << r.megabytes << r.sim_seconds << threads;
   }
   std::printf("(targets: mini < 30 s, lake every 5th < 300 s on 2 cores)\n");
-  pcl_penalty_icp::io::writeTextAtomically(csv, s.str());
+  s.save(csv);
   std::printf("wrote %s\n", csv.c_str());
   return 0;
 }
