@@ -7,6 +7,11 @@ add_library(pcl_penalty_icp_mapper
   prior.cpp
   map_anchor.cpp
   scan_filter.cpp
+  voxel_hash_map.cpp
+  target_point.cpp
+  target_tiles.cpp
+  change_counts.cpp
+  gaussian_refresh.cpp
   local_map.cpp
   cut_map_tree.cpp
   cut_map.cpp
