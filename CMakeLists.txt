@@ -58,8 +58,8 @@ set_target_properties(pcl_penalty_icp PROPERTIES EXPORT_NAME pcl_penalty_icp)
 set(PPI_EXPORTED_TARGETS pcl_penalty_icp)
 
 # ---------------------------------------------------------------------------
-# The other libraries (io, sim, mapper, eval) each live in their own folder.
-foreach(module io sim mapper eval)
+# The other libraries (io, sim, mapper, app, eval) each live in their own folder.
+foreach(module io sim mapper app eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

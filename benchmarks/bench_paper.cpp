@@ -16,6 +16,7 @@
 // (errors.csv: stamp, distance, position error, pitch and roll error per pose).
 // --no-rmax adds a `penalty-nocut` run (r_max = 0, the whole map as target) for the
 // timing comparison of the paper's cut map.
+#include <pcl_penalty_icp/app/sigint_stop.h>
 #include <pcl_penalty_icp/eval/map_metrics.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
@@ -277,7 +278,9 @@ main(int argc, char** argv)
         std::fflush(stdout);
         ppi::mapper::RunOptions ro;
         ro.max_scans = opt.max_scans;
-        ro.progress = false;
+        // Ctrl-C ends this run early (its outputs still written), then the next starts.
+        const ppi::app::SigintStop sigint;
+        ro.stop = &sigint.flag();
         const auto summary = ppi::mapper::runMapper(*dataset, config, run_dir, ro);
         Row row;
         row.preset = preset;

@@ -17,7 +17,8 @@ install(TARGETS simulate_forest RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # penalty_mapper: the main job (pcl_penalty_icp::mapper); simulates `mini` without --dataset.
 if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim AND TARGET CLI11::CLI11)
   add_executable(penalty_mapper penalty_mapper.cpp)
-  target_link_libraries(penalty_mapper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::sim CLI11::CLI11)
+  target_link_libraries(penalty_mapper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::app
+    pcl_penalty_icp::sim CLI11::CLI11)
   target_compile_options(penalty_mapper PRIVATE ${PPI_WARNINGS})
   install(TARGETS penalty_mapper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -10,6 +10,8 @@
  * penalty_mapper --dataset drive.bag --config mapper.yaml --every 2
  * \endcode
  */
+#include <pcl_penalty_icp/app/progress_display.h>
+#include <pcl_penalty_icp/app/sigint_stop.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
@@ -17,10 +19,13 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
+#include <unistd.h>
 
 int
 main(int argc, char** argv)
@@ -106,8 +111,13 @@ main(int argc, char** argv)
     options.first = first;
     options.max_scans = max_scans;
     options.write_map = !no_map;
-    options.progress = !quiet;
     options.heading_from_streams = !online_heading;
+    pcl_penalty_icp::app::ProgressDisplay progress(std::cerr, isatty(fileno(stderr)));
+    if (!quiet)
+      options.on_progress = std::ref(progress);
+    // Ctrl-C ends the run after the current scan; what was mapped is still written.
+    const pcl_penalty_icp::app::SigintStop sigint;
+    options.stop = &sigint.flag();
     const mp::RunSummary summary = mp::runMapper(*dataset, config, out, options);
     std::cout << summary.text();
     std::cout << "wrote " << summary.out_dir << "/{"

@@ -16,6 +16,7 @@ add_library(pcl_penalty_icp_mapper
   cut_map_tree.cpp
   cut_map.cpp
   mapper.cpp
+  mapper_outputs.cpp
   run_mapper.cpp
 )
 add_library(pcl_penalty_icp::mapper ALIAS pcl_penalty_icp_mapper)
