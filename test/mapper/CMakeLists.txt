@@ -3,5 +3,14 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
   ppi_add_test(test_mapper test_mapper.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
   # The checks that need the paper's scale: skidoo and lake, two configurations each.
   ppi_add_test(test_mapper_large test_mapper_large.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
-  ppi_add_test(test_mapper_units test_mapper_units.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree)
+  # The mapper's modules on synthetic input and real data, one file per module.
+  ppi_add_test(test_mapper_units test_mapper_config.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree)
+  target_sources(test_mapper_units PRIVATE
+    test_local_map.cpp
+    test_cut_map_tree.cpp
+    test_scan_filter.cpp
+    test_prior.cpp
+    test_map_anchor.cpp
+    test_mapper_fallbacks.cpp
+    test_real_data.cpp)
 endif()

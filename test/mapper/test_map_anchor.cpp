@@ -1,0 +1,96 @@
+// The map anchor: where the map frame lies in ENU, from the first metres of fixes.
+#include "box_scan.h"
+
+#include <pcl_penalty_icp/mapper/map_anchor.h>
+#include <pcl_penalty_icp/mapper/mapper.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace mp = pcl_penalty_icp::mapper;
+namespace io = pcl_penalty_icp::io;
+
+namespace {
+
+struct AnchorRun
+{
+  std::vector<io::StampedPose> trajectory;
+  Eigen::Vector3d offset;
+  float map_max_x = 0.f;
+};
+
+/// The platform stands in the box at the ENU origin. The first fix is RTK float and
+/// off by its sigma (1 m on each axis); the next four are RTK fixed at the truth.
+AnchorRun
+runWithPoorFirstFix(double map_anchor_distance)
+{
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::PenaltyGnss;
+  config.map_anchor_distance = map_anchor_distance;
+  mp::Mapper mapper(config, io::Extrinsics());
+  io::Frame f;
+  io::GnssFix fix;
+  for (int k = 0; k < 5; ++k) {
+    f.stamp = fix.stamp = 1.0 + 0.2 * k;
+    f.scan = ppi_test::boxScan(Eigen::Isometry3d::Identity());
+    fix.status = k == 0 ? io::GnssStatus::Float : io::GnssStatus::Fixed;
+    fix.position_enu = k == 0 ? Eigen::Vector3d(1, -1, 1) : Eigen::Vector3d::Zero();
+    fix.covariance = (k == 0 ? 1.0 : 1e-4) * Eigen::Matrix3d::Identity();
+    f.gnss = fix;
+    const auto r = mapper.process(f);
+    EXPECT_FALSE(r.fallback) << r.fallback_reason;
+  }
+  AnchorRun out{mapper.trajectory(), mapper.mapOffset()};
+  const auto map = mapper.mapPoints(); // keep the cloud alive while iterating
+  for (const auto& p : *map)
+    out.map_max_x = std::max(out.map_max_x, p.x);
+  return out;
+}
+
+TEST(Mapper, PoorFirstFixDoesNotAnchorTheMap)
+{
+  // The map's offset is the covariance-weighted mean of fix - antenna over the first
+  // metres: the RTK fixes place the map and every pose, the first one included.
+  const AnchorRun run = runWithPoorFirstFix(50.0);
+  ASSERT_EQ(run.trajectory.size(), 5u);
+  for (const auto& p : run.trajectory)
+    EXPECT_LT(p.pose.translation().norm(), 0.05) << "pose at " << p.stamp;
+  EXPECT_LT((run.offset - Eigen::Vector3d(-1, 1, -1)).norm(), 0.05);
+  EXPECT_NEAR(run.map_max_x, 20.f, 0.05f); // the wall at x = 20 m
+  // map_anchor_distance = 0: anchored on the first fix, the first pose and the first
+  // scan's points stay 1.7 m off (the RTK penalty pulls the later scans to the truth,
+  // so the map holds both copies of the walls).
+  const AnchorRun first = runWithPoorFirstFix(0.0);
+  EXPECT_GT(first.trajectory.front().pose.translation().norm(), 1.5);
+  EXPECT_GT(first.map_max_x, 20.5f);
+}
+
+TEST(MapAnchor, WeightsByCovarianceAndFreezesAfterTheWindow)
+{
+  mp::MapAnchor anchor(10.0);
+  EXPECT_EQ(anchor.estimate(Eigen::Vector3d(7, 7, 7)), Eigen::Vector3d(7, 7, 7));
+  anchor.add(
+      Eigen::Vector3d(2, 0, 0), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  anchor.add(Eigen::Vector3d(0, 0, 0),
+             0.25 * Eigen::Matrix3d::Identity(),
+             Eigen::Vector3d::Zero());
+  EXPECT_NEAR(
+      anchor.estimate(Eigen::Vector3d::Zero()).x(), 0.4, 1e-12); // (2*1 + 0*4) / 5
+  Eigen::Matrix3d bad = Eigen::Matrix3d::Identity();
+  bad(2, 2) = -1.0; // not a covariance: ignored
+  anchor.add(Eigen::Vector3d(100, 0, 0), bad, Eigen::Vector3d::Zero());
+  EXPECT_NEAR(anchor.estimate(Eigen::Vector3d::Zero()).x(), 0.4, 1e-12);
+  EXPECT_TRUE(anchor.active());
+  anchor.travel(10.0);
+  EXPECT_FALSE(anchor.active());
+  EXPECT_FALSE(mp::MapAnchor(0.0).active());
+  mp::MapperConfig config;
+  config.map_anchor_distance = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
+} // namespace
