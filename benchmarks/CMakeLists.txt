@@ -46,6 +46,9 @@ endif()
 # bench_basin: robustness basin of every method (outdoor pair + simulated forest pairs).
 if(TARGET pcl_penalty_icp_sim)
   add_executable(bench_basin bench_basin.cpp basin_methods.cpp)
+  # GCC 12 false positive inside PCL's NormalDistributionsTransform (Eigen's JacobiSVD).
+  set_source_files_properties(basin_methods.cpp PROPERTIES
+    COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_libraries(bench_basin PRIVATE pcl_penalty_icp::pcl_penalty_icp
     pcl_penalty_icp::io pcl_penalty_icp::sim pcl_io pcl_filters pcl_features pcl_registration)
   target_compile_options(bench_basin PRIVATE ${PPI_WARNINGS})
