@@ -76,4 +76,36 @@ TEST(LocalMap, CompactGaussianRoundTrip)
   EXPECT_FALSE(none.gaussian().valid);
 }
 
+TEST(LocalMap, PointsWithNormalsLeavesTheMapUnchanged)
+{
+  // A plane no cut map has seen yet: its Gaussians are computed for the output only.
+  mp::MapperConfig config;
+  mp::LocalMap map(config);
+  pcl::PointCloud<pcl::PointXYZ> pts;
+  for (float x = 0.f; x < 10.f; x += 0.1f)
+    for (float y = 0.f; y < 10.f; y += 0.1f)
+      pts.push_back(pcl::PointXYZ(x, y, 0.f));
+  map.insert(pts);
+  ASSERT_GT(map.targetSize(), 100u);
+  const auto first = map.pointsWithNormals();
+  std::size_t with_normal = 0;
+  for (const auto& p : *first)
+    with_normal += std::isfinite(p.normal_z) ? 1 : 0;
+  EXPECT_GT(with_normal, first->size() / 2);
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t) {
+    ASSERT_FALSE(map.target(t).valid()) << t;
+    ASSERT_EQ(map.target(t).computed_count_, mp::TargetPoint::kNever) << t;
+  }
+  const auto second = map.pointsWithNormals();
+  ASSERT_EQ(second->size(), first->size());
+  const auto same = [](float a, float b) { return a == b || (a != a && b != b); };
+  for (std::size_t i = 0; i < first->size(); ++i) {
+    const auto &a = (*first)[i], &b = (*second)[i];
+    ASSERT_TRUE(same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z)
+                && same(a.normal_x, b.normal_x) && same(a.normal_y, b.normal_y)
+                && same(a.normal_z, b.normal_z) && same(a.curvature, b.curvature))
+        << i;
+  }
+}
+
 } // namespace
