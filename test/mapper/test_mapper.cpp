@@ -1,4 +1,4 @@
-// End-to-end tests of the mapper on the simulated `mini` forest (issue 4) against its
+// End-to-end tests of the mapper on the simulated `mini` forest against its
 // ground truth. The dataset is simulated once per test binary and every configuration
 // is mapped once; the tests read the shared results.
 #include "mapper_test_runs.h"
@@ -59,8 +59,8 @@ protected:
   }
 };
 
-// Issue 4: "penalty closes the loop: start-to-end gap within 3x the GNSS sigma there".
-// Also the issue 6 acceptance bound on its ATE against the prior's.
+// The penalty closes the loop: start-to-end gap within 3x the GNSS sigma there; and
+// the acceptance bound on its ATE against the prior's.
 TEST_F(MiniMapping, PenaltyClosesTheLoop)
 {
   const auto& gt = runs_->dataset->groundTruth();
@@ -86,8 +86,8 @@ TEST_F(MiniMapping, PenaltyClosesTheLoop)
 // ATE only 1.5x the penalty's (0.78 vs 0.51 m), and the pitch error RMS is 0.42 deg
 // for penalty-gnss against 0.11 deg for penalty.
 
-// Issue 4: penalty nearly as crisp as baseline, clearly crisper than prior. The bounds
-// are the issue 6 acceptance figures, not measured values.
+// The penalty map is nearly as crisp as baseline, clearly crisper than prior. The
+// bounds are acceptance figures, not measured values.
 TEST_F(MiniMapping, PenaltyNearlyAsCrispAsBaselineAndCrisperThanPrior)
 {
   const double prior = thickness(mp::MapperMode::Prior);
@@ -95,7 +95,7 @@ TEST_F(MiniMapping, PenaltyNearlyAsCrispAsBaselineAndCrisperThanPrior)
   const double pen = thickness(mp::MapperMode::Penalty);
   std::cout << "plane thickness (m): prior " << prior << " baseline " << base
             << " penalty " << pen << "\n";
-  EXPECT_LE(pen, 1.25 * base); // within 25% of the baseline (issue 6 acceptance)
+  EXPECT_LE(pen, 1.25 * base); // within 25% of the baseline (acceptance)
   EXPECT_LE(pen, 0.8 * prior); // clearly crisper than GNSS + IMU alone
 }
 
@@ -194,9 +194,8 @@ TEST_F(MiniMapping, RunMapperWritesOutputsAndStopsCleanly)
   EXPECT_TRUE(fs::exists(runs_->dir / "run2" / "summary.txt"));
 }
 
-// Issue 4 target: at most 48 bytes per map point (the paper: ~76). Measured 40.7
-// B/point after 12 scans (the map's fixed costs weigh most on a small map; 25-32 on
-// lake).
+// Target: at most 48 bytes per map point (the paper: ~76). 40.7 B/point after 12
+// scans (the map's fixed costs weigh most on a small map; 25-32 on lake).
 TEST_F(MiniMapping, MapStaysUnder48BytesPerPoint)
 {
   mp::MapperConfig config;

@@ -1,4 +1,4 @@
-// The checks of issue 4 that need the paper's scale. On `mini` (test_mapper.cpp, a
+// The mapper checks that need the paper's scale. On `mini` (test_mapper.cpp, a
 // 480 m loop) the drifts they look for are too small to call: the baseline's ATE is
 // 1.5x the penalty's and penalty-gnss's pitch error 0.42 deg RMS.
 // - skidoo (2 km, clear GNSS, one scan in 5): the baseline does not close the loop;
@@ -28,8 +28,8 @@ struct Skidoo
 };
 using SkidooMapping = ppi_test::PresetFixture<Skidoo>;
 
-// Issue 4: "penalty closes the loop ... baseline does not (its gap and its absolute
-// trajectory error are several times larger)". Several = 3x. On lake the gap holds
+// The penalty closes the loop and the baseline does not: its gap and its absolute
+// trajectory error are several times larger. Several = 3x. On lake the gap holds
 // (bench_paper: 4.10 vs 0.015 m) but not the ATE (3.71 vs 2.26 m): there the penalty's
 // error is held by the dense trail's Single fixes (sigma 1-3 m).
 TEST_F(SkidooMapping, BaselineDoesNotCloseTheLoop)
@@ -71,7 +71,7 @@ protected:
   }
 };
 
-// Issue 4: "penalty-gnss shows the pitch drift ... that penalty removes". The paper saw
+// penalty-gnss shows the pitch drift that the attitude penalty removes. The paper saw
 // it on an open straight; in the simulation ICP holds the pitch on lake's 160 m open
 // straight (both ~0.1 deg, printed below), and the drift shows where GNSS is poor: on
 // the dense trail one GNSS point lets the pitch wander by 1-2 deg while the attitude

@@ -98,7 +98,8 @@ public:
     return reports_;
   }
   /** \brief The map with normals (n1 of the local Gaussian), for pcl_viewer; in ENU
-   * like trajectory(). */
+   * like trajectory(). Reading it leaves the map unchanged (see
+   * LocalMap::pointsWithNormals()). */
   pcl::PointCloud<pcl::PointNormal>::Ptr mapCloud() const;
   /** \brief The map points only, in ENU. */
   pcl::PointCloud<pcl::PointXYZ>::Ptr mapPoints() const;
@@ -175,10 +176,10 @@ public:
 private:
   using Icp = PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
   Penalties penaltiesFor(const PriorEstimate& prior) const;
-  /** \brief Registers; returns the pose or sets report.fallback. */
   /** \brief Moves the map frame to offset `o` in ENU: the poses so far and the fixes
    * (of `prior` and the Prior's) follow. */
   void moveMapFrame(const Eigen::Vector3d& o, PriorEstimate& prior);
+  /** \brief Registers; returns the pose or sets report.fallback. */
   Eigen::Isometry3d registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
                                  const PriorEstimate& prior,
                                  ScanReport& report);

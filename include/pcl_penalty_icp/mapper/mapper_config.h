@@ -48,10 +48,10 @@ struct MapperConfig
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
   /// The ball is gathered with radius r_max - rebuild_distance -
-  /// fallback_max_translation (94 m). 3 m instead of 2: on `lake` one scan in 5 (5 m/s)
-  /// the rebuild (kd-tree + new Gaussians) came at every scan and was about half the
-  /// time per scan; the mini baseline ATE stayed as good (0.16 m vs 0.18 m at 2 m; 0.20
-  /// m at 5 m).
+  /// fallback_max_translation (94 m). 3 m: on `lake` at one scan in 5 (5 m/s) 2 m
+  /// rebuilds (kd-tree + new Gaussians) at every scan, about half the time per scan,
+  /// while the mini baseline ATE is as good at 3 m (0.16 m; 0.18 m at 2 m, 0.20 m at
+  /// 5 m).
   double rebuild_distance = 3.0;
   int rebuild_max_scans = 10;
   int gaussian_k = 20;          ///< neighbours of a registration point's Gaussian
@@ -102,13 +102,13 @@ struct MapperConfig
   /// prediction from noisy fixes can run away faster than the gate widens).
   int gnss_gate_max_rejections = 3;
   /// m of travel during which the map's position in ENU is still estimated, in the
-  /// ICP modes (<= 0: the map is anchored on the first fix, as before). The map frame
+  /// ICP modes (<= 0: the map is anchored on the first fix). The map frame
   /// is ENU shifted by an offset o (Mapper::mapOffset()); over the first
   /// `map_anchor_distance` metres o is the covariance-weighted mean of fix - antenna
   /// position (registered) over the accepted fixes, sum(C^-1)^-1 sum(C^-1 (fix -
   /// antenna)), and the trajectory and map outputs move with it rigidly; afterwards o
-  /// is frozen and the fixes act only as penalties. A first fix that is RTK float or
-  /// single (sigma ~1 m, metres off) no longer places the whole map: the better fixes
+  /// is frozen and the fixes act only as penalties. So a first fix that is RTK float
+  /// or single (sigma ~1 m, metres off) does not place the whole map: the better fixes
   /// of the first metres outweigh it (one RTK fix at once). The window must stay short
   /// compared with the distance over which ICP drifts by a GNSS sigma (the shift is
   /// rigid).
