@@ -31,8 +31,9 @@ set(PPI_WARNINGS -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 
 # ---------------------------------------------------------------------------
 # The libraries, each in its own folder: registration (PCL, Eigen, FLANN only), io,
-# sim (uses io), mapper (uses registration and io), eval (uses io).
-foreach(module registration io sim mapper eval)
+# sim (uses io), mapper (uses registration and io), app (the programs' progress
+# display and signals), eval (uses io).
+foreach(module registration io sim mapper app eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -7,10 +7,16 @@ add_library(pcl_penalty_icp_mapper
   prior.cpp
   map_anchor.cpp
   scan_filter.cpp
+  voxel_hash_map.cpp
+  target_point.cpp
+  target_tiles.cpp
+  change_counts.cpp
+  gaussian_refresh.cpp
   local_map.cpp
   cut_map_tree.cpp
   cut_map.cpp
   mapper.cpp
+  mapper_outputs.cpp
   run_mapper.cpp
 )
 add_library(pcl_penalty_icp::mapper ALIAS pcl_penalty_icp_mapper)
