@@ -12,7 +12,7 @@
  * per scan under 50 ms (2x the lidar's 10 Hz); at most 48 bytes per map point.
  */
 #include <pcl_penalty_icp/io/atomic_file.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/mapper/mapper.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 

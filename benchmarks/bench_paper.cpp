@@ -19,7 +19,7 @@
 #include <pcl_penalty_icp/eval/map_metrics.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/io/trajectory_io.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>

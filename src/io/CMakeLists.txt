@@ -5,6 +5,8 @@ set(PPI_NEEDS_GEOGRAPHICLIB ON CACHE INTERNAL "")
 set(PPI_NEEDS_YAMLCPP ON CACHE INTERNAL "")
 
 add_library(pcl_penalty_icp_io
+  dataset.cpp
+  scan_file_dataset.cpp
   frame_sync.cpp
   atomic_file.cpp
   text_table.cpp

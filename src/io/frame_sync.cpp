@@ -1,4 +1,3 @@
-#include <pcl_penalty_icp/io/dataset.h>
 #include <pcl_penalty_icp/io/frame_sync.h>
 
 #include <algorithm>
@@ -8,21 +7,6 @@
 
 namespace pcl_penalty_icp {
 namespace io {
-
-std::string
-DatasetInfo::summary() const
-{
-  std::ostringstream s;
-  s << "dataset:   " << kind << " at " << path << "\n"
-    << "scans:     " << num_scans << "\n"
-    << "GNSS:      " << num_gnss << " records\n"
-    << "IMU:       " << num_imu << " records\n";
-  s.setf(std::ios::fixed);
-  s.precision(3);
-  s << "time span: " << first_stamp << " .. " << last_stamp << " s ("
-    << (last_stamp - first_stamp) << " s)\n";
-  return s.str();
-}
 
 void
 checkMonotonic(const std::vector<double>& stamps, const std::string& what)

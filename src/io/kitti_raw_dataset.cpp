@@ -17,14 +17,14 @@ KittiRawDataset::looksLike(const std::string& drive_dir)
   return fs::is_directory(fs::path(drive_dir) / "oxts" / "data", ec);
 }
 
-std::shared_ptr<KittiRawDataset>
+KittiRawDataset::Ptr
 KittiRawDataset::open(const std::string& drive_dir,
                       const std::optional<Eigen::Vector3d>& enu_origin)
 {
   const fs::path dir(drive_dir);
   if (!fs::is_directory(dir))
     throw std::runtime_error(drive_dir + ": not a folder");
-  std::shared_ptr<KittiRawDataset> ds(new KittiRawDataset);
+  Ptr ds(new KittiRawDataset);
 
   std::vector<double> oxts_stamps;
   readOxtsFolder((dir / "oxts").string(), ds->oxts_, oxts_stamps);
@@ -67,54 +67,11 @@ KittiRawDataset::open(const std::string& drive_dir,
     }
   }
 
-  DatasetInfo& info = ds->info_;
-  info.kind = "KITTI raw";
-  info.path = drive_dir;
-  info.num_scans = ds->scan_files_.size();
-  info.num_gnss = ds->gnss_.size();
-  info.num_imu = ds->imu_.size();
-  const auto& span = ds->scan_stamps_.empty() ? oxts_stamps : ds->scan_stamps_;
-  if (!span.empty()) {
-    info.first_stamp = span.front();
-    info.last_stamp = span.back();
-  }
+  // Without scans the time span is the OXTS one (the GNSS stream has its stamps).
+  ds->fillInfo("KITTI raw", drive_dir);
   if (enu.hasOrigin())
-    info.enu_origin_lat_lon_alt = enu.origin();
+    ds->info_.enu_origin_lat_lon_alt = enu.origin();
   return ds;
-}
-
-const DatasetInfo&
-KittiRawDataset::info() const
-{
-  return info_;
-}
-
-Frame
-KittiRawDataset::frame(std::size_t i) const
-{
-  if (i >= scan_files_.size())
-    throw std::out_of_range("KittiRawDataset::frame: index " + std::to_string(i)
-                            + " out of range (" + std::to_string(scan_files_.size())
-                            + " scans in " + info_.path + ")");
-  return detail::loadFrame(i, scan_stamps_[i], scan_files_[i], gnss_, imu_);
-}
-
-const std::vector<GnssFix>&
-KittiRawDataset::gnss() const
-{
-  return gnss_;
-}
-
-const std::vector<ImuSample>&
-KittiRawDataset::imu() const
-{
-  return imu_;
-}
-
-const std::vector<OxtsRecord>&
-KittiRawDataset::oxts() const
-{
-  return oxts_;
 }
 
 } // namespace io

@@ -1,5 +1,6 @@
+#include <pcl_penalty_icp/io/native_format.h>
+
 #include "native_csv.h"
-#include "native_format.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,10 +1,9 @@
-#include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/enu.h>
 #include <pcl_penalty_icp/io/frame_sync.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
+#include <pcl_penalty_icp/io/native_format.h>
 
 #include "native_csv.h"
-#include "native_format.h"
 #include "text_table.h"
 
 #include <yaml-cpp/yaml.h>
@@ -66,7 +65,7 @@ NativeDataset::looksLike(const std::string& dir)
   return fs::is_regular_file(fs::path(dir) / native::kManifest, ec);
 }
 
-std::shared_ptr<NativeDataset>
+NativeDataset::Ptr
 NativeDataset::open(const std::string& dir_str)
 {
   const fs::path dir(dir_str);
@@ -77,7 +76,7 @@ NativeDataset::open(const std::string& dir_str)
     throw std::runtime_error(manifest
                              + ": missing (not a pcl_penalty_icp dataset, or "
                                "an unfinished one)");
-  std::shared_ptr<NativeDataset> ds(new NativeDataset);
+  Ptr ds(new NativeDataset);
   YAML::Node m;
   try {
     m = YAML::LoadFile(manifest);
@@ -152,14 +151,7 @@ NativeDataset::open(const std::string& dir_str)
   const std::string imu_csv = (dir / native::kImu).string();
   ds->gnss_ = detail::readGnssCsv(gnss_csv);
   ds->imu_ = detail::readImuCsv(imu_csv);
-  std::vector<double> t;
-  for (const auto& f : ds->gnss_)
-    t.push_back(f.stamp);
-  checkMonotonic(t, gnss_csv);
-  t.clear();
-  for (const auto& s : ds->imu_)
-    t.push_back(s.stamp);
-  checkMonotonic(t, imu_csv);
+  ds->checkStreamStamps(gnss_csv, imu_csv);
 
   // The geodetic position is not stored: it follows from the ENU one and the origin.
   if (ds->info_.enu_origin_lat_lon_alt) {
@@ -183,82 +175,9 @@ NativeDataset::open(const std::string& dir_str)
     throw std::runtime_error(manifest + ": bad 'counts': " + e.what());
   }
 
-  DatasetInfo& info = ds->info_;
-  info.kind = "pcl_penalty_icp dataset";
-  info.path = dir_str;
-  info.num_scans = ds->scan_stamps_.size();
-  info.num_gnss = ds->gnss_.size();
-  info.num_imu = ds->imu_.size();
-  if (!ds->scan_stamps_.empty()) {
-    info.first_stamp = ds->scan_stamps_.front();
-    info.last_stamp = ds->scan_stamps_.back();
-  }
+  // An empty scans.csv leaves the time span at zero, whatever the streams hold.
+  ds->fillInfo("pcl_penalty_icp dataset", dir_str, SpanWithoutScans::Zero);
   return ds;
-}
-
-const DatasetInfo&
-NativeDataset::info() const
-{
-  return info_;
-}
-
-Frame
-NativeDataset::frame(std::size_t i) const
-{
-  if (i >= scan_files_.size())
-    throw std::out_of_range("NativeDataset::frame: index " + std::to_string(i)
-                            + " out of range (" + std::to_string(scan_files_.size())
-                            + " scans in " + info_.path + ")");
-  Frame f;
-  f.index = i;
-  f.stamp = scan_stamps_[i];
-  f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
-  loadScanPcd(scan_files_[i], *f.scan, f.point_time);
-  f.gnss = interpolateFix(gnss_, f.stamp);
-  f.imu = interpolateImu(imu_, f.stamp);
-  return f;
-}
-
-const std::vector<GnssFix>&
-NativeDataset::gnss() const
-{
-  return gnss_;
-}
-
-const std::vector<ImuSample>&
-NativeDataset::imu() const
-{
-  return imu_;
-}
-
-const std::vector<StampedPose>&
-NativeDataset::groundTruth() const
-{
-  return ground_truth_;
-}
-
-const std::string&
-NativeDataset::name() const
-{
-  return name_;
-}
-
-const std::string&
-NativeDataset::preset() const
-{
-  return preset_;
-}
-
-std::uint64_t
-NativeDataset::seed() const
-{
-  return seed_;
-}
-
-const std::map<std::string, std::string>&
-NativeDataset::sensor() const
-{
-  return sensor_;
 }
 
 } // namespace io

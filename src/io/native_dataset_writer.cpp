@@ -1,9 +1,8 @@
 #include <pcl_penalty_icp/io/atomic_file.h>
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/frame_sync.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_writer.h>
 
-#include "native_format.h"
 #include "text_table.h"
 
 #include <yaml-cpp/yaml.h>
@@ -122,18 +121,9 @@ NativeDatasetWriter::finish(const NativeDatasetContent& content)
     throw std::logic_error("NativeDatasetWriter::finish called twice");
   const std::string where = "dataset " + impl_->dir.string();
   // Validate everything before writing anything.
-  std::vector<double> t;
-  for (const auto& f : content.gnss)
-    t.push_back(f.stamp);
-  checkMonotonic(t, where + " GNSS");
-  t.clear();
-  for (const auto& m : content.imu)
-    t.push_back(m.stamp);
-  checkMonotonic(t, where + " IMU");
-  t.clear();
-  for (const auto& p : content.ground_truth)
-    t.push_back(p.stamp);
-  checkMonotonic(t, where + " ground truth");
+  checkMonotonicStamps(content.gnss, where + " GNSS");
+  checkMonotonicStamps(content.imu, where + " IMU");
+  checkMonotonicStamps(content.ground_truth, where + " ground truth");
   if (!content.ground_truth.empty()
       && content.ground_truth.size() != impl_->stamps.size())
     throw std::runtime_error(where + ": " + std::to_string(content.ground_truth.size())

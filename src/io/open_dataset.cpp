@@ -1,5 +1,5 @@
 #include <pcl_penalty_icp/io/kitti_raw_dataset.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
 #include <pcl_penalty_icp/io/scan_folder_dataset.h>
 

@@ -76,10 +76,10 @@ where(const std::string& bag, const std::string& topic, std::size_t k)
 
 } // namespace
 
-std::shared_ptr<RosbagDataset>
+RosbagDataset::Ptr
 RosbagDataset::open(const std::string& bag_path, const RosbagOptions& options)
 {
-  std::shared_ptr<RosbagDataset> ds(new RosbagDataset);
+  Ptr ds(new RosbagDataset);
   Impl& im = *ds->impl_;
   im.path = bag_path;
   try {
@@ -118,10 +118,9 @@ RosbagDataset::open(const std::string& bag_path, const RosbagOptions& options)
       std::stable_sort(im.scans.begin(),
                        im.scans.end(),
                        [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
-      std::vector<double> stamps;
       for (const auto& s : im.scans)
-        stamps.push_back(s.stamp);
-      checkMonotonic(stamps,
+        ds->scan_stamps_.push_back(s.stamp);
+      checkMonotonic(ds->scan_stamps_,
                      bag_path + " topic " + t.points_topic + " (header stamps)");
     }
     EnuConverter enu;
@@ -157,74 +156,39 @@ RosbagDataset::open(const std::string& bag_path, const RosbagOptions& options)
     const auto byStamp = [](const auto& a, const auto& b) { return a.stamp < b.stamp; };
     std::stable_sort(ds->gnss_.begin(), ds->gnss_.end(), byStamp);
     std::stable_sort(ds->imu_.begin(), ds->imu_.end(), byStamp);
-    std::vector<double> stamps;
-    for (const auto& f : ds->gnss_)
-      stamps.push_back(f.stamp);
-    checkMonotonic(stamps, bag_path + " topic " + t.gnss_topic);
-    stamps.clear();
-    for (const auto& s : ds->imu_)
-      stamps.push_back(s.stamp);
-    checkMonotonic(stamps, bag_path + " topic " + t.imu_topic);
+    ds->checkStreamStamps(bag_path + " topic " + t.gnss_topic,
+                          bag_path + " topic " + t.imu_topic);
     if (enu.hasOrigin())
       ds->info_.enu_origin_lat_lon_alt = enu.origin();
   } catch (const rosbag::BagException& e) {
     throw std::runtime_error(bag_path + ": cannot read ROS bag: " + e.what());
   }
 
-  DatasetInfo& info = ds->info_;
-  info.kind = "ROS bag";
-  info.path = bag_path;
-  info.num_scans = im.scans.size();
-  info.num_gnss = ds->gnss_.size();
-  info.num_imu = ds->imu_.size();
-  if (!im.scans.empty()) {
-    info.first_stamp = im.scans.front().stamp;
-    info.last_stamp = im.scans.back().stamp;
-  } else if (!ds->gnss_.empty() || !ds->imu_.empty()) {
-    const auto& s
-        = ds->gnss_.empty() ? ds->imu_.front().stamp : ds->gnss_.front().stamp;
-    info.first_stamp = s;
-    info.last_stamp
-        = ds->gnss_.empty() ? ds->imu_.back().stamp : ds->gnss_.back().stamp;
-  }
+  ds->fillInfo("ROS bag", bag_path);
   return ds;
 }
 
-Frame
-RosbagDataset::frame(std::size_t i) const
+void
+RosbagDataset::loadScan(std::size_t i,
+                        pcl::PointCloud<pcl::PointXYZI>& scan,
+                        std::vector<float>& point_time) const
 {
   const Impl& im = *impl_;
-  if (i >= im.scans.size())
-    throw std::out_of_range("RosbagDataset::frame: index " + std::to_string(i)
-                            + " out of range (" + std::to_string(im.scans.size())
-                            + " scans in " + im.path + ")");
   const Impl::ScanRef& ref = im.scans[i];
-  Frame f;
-  f.index = i;
-  f.stamp = ref.stamp;
-  f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
-  {
-    std::lock_guard<std::mutex> lock(im.mutex);
-    rosbag::View view(
-        im.bag, rosbag::TopicQuery(topics_.points_topic), ref.bag_time, ref.bag_time);
-    std::size_t k = 0;
-    bool found = false;
-    for (const rosbag::MessageInstance& m : view) {
-      if (k++ != ref.ordinal)
-        continue;
-      const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
-      detail::pointCloud2ToScan(
-          *msg, where(im.path, topics_.points_topic, i), *f.scan, f.point_time);
-      found = true;
-      break;
-    }
-    if (!found)
-      throw std::runtime_error(im.path + ": scan " + std::to_string(i)
-                               + " vanished from the bag");
+  std::lock_guard<std::mutex> lock(im.mutex);
+  rosbag::View view(
+      im.bag, rosbag::TopicQuery(topics_.points_topic), ref.bag_time, ref.bag_time);
+  std::size_t k = 0;
+  for (const rosbag::MessageInstance& m : view) {
+    if (k++ != ref.ordinal)
+      continue;
+    const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+    detail::pointCloud2ToScan(
+        *msg, where(im.path, topics_.points_topic, i), scan, point_time);
+    return;
   }
-  f.gnss = interpolateFix(gnss_, f.stamp);
-  f.imu = interpolateImu(imu_, f.stamp);
-  return f;
+  throw std::runtime_error(im.path + ": scan " + std::to_string(i)
+                           + " vanished from the bag");
 }
 
 } // namespace io

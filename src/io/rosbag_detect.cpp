@@ -27,30 +27,6 @@ RosbagDataset::available()
 #endif
 }
 
-const DatasetInfo&
-RosbagDataset::info() const
-{
-  return info_;
-}
-
-const std::vector<GnssFix>&
-RosbagDataset::gnss() const
-{
-  return gnss_;
-}
-
-const std::vector<ImuSample>&
-RosbagDataset::imu() const
-{
-  return imu_;
-}
-
-const RosbagOptions&
-RosbagDataset::topics() const
-{
-  return topics_;
-}
-
 #ifndef PCL_PENALTY_ICP_HAS_ROSBAG
 struct RosbagDataset::Impl
 {
@@ -59,13 +35,15 @@ struct RosbagDataset::Impl
 RosbagDataset::RosbagDataset() = default;
 RosbagDataset::~RosbagDataset() = default;
 
-Frame
-RosbagDataset::frame(std::size_t) const
+void
+RosbagDataset::loadScan(std::size_t,
+                        pcl::PointCloud<pcl::PointXYZI>&,
+                        std::vector<float>&) const
 {
   throw std::runtime_error("RosbagDataset: built without ROS bag support");
 }
 
-std::shared_ptr<RosbagDataset>
+RosbagDataset::Ptr
 RosbagDataset::open(const std::string& bag_path, const RosbagOptions&)
 {
   throw std::runtime_error(

@@ -1,8 +1,5 @@
 #include "scan_files.h"
 
-#include <pcl_penalty_icp/io/cloud_io.h>
-#include <pcl_penalty_icp/io/frame_sync.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
@@ -36,23 +33,6 @@ listScanFiles(const std::string& dir)
   auto& files = bin.empty() ? pcd : bin;
   std::sort(files.begin(), files.end());
   return files;
-}
-
-Frame
-loadFrame(std::size_t index,
-          double stamp,
-          const std::string& file,
-          const std::vector<GnssFix>& gnss,
-          const std::vector<ImuSample>& imu)
-{
-  Frame f;
-  f.index = index;
-  f.stamp = stamp;
-  f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
-  loadScanFile(file, *f.scan, f.point_time);
-  f.gnss = interpolateFix(gnss, stamp);
-  f.imu = interpolateImu(imu, stamp);
-  return f;
 }
 
 } // namespace detail

@@ -26,7 +26,7 @@ ScanFolderDataset::looksLike(const std::string& dir)
   return false;
 }
 
-std::shared_ptr<ScanFolderDataset>
+ScanFolderDataset::Ptr
 ScanFolderDataset::open(const std::string& dir_str, double scan_period)
 {
   const fs::path dir(dir_str);
@@ -34,7 +34,7 @@ ScanFolderDataset::open(const std::string& dir_str, double scan_period)
     throw std::runtime_error(dir_str + ": not a folder");
   if (!(scan_period > 0.0) || !std::isfinite(scan_period))
     throw std::runtime_error("ScanFolderDataset: scan_period must be positive");
-  std::shared_ptr<ScanFolderDataset> ds(new ScanFolderDataset);
+  Ptr ds(new ScanFolderDataset);
   ds->scan_files_ = detail::listScanFiles(dir_str);
   if (ds->scan_files_.empty())
     throw std::runtime_error(dir_str
@@ -57,49 +57,11 @@ ScanFolderDataset::open(const std::string& dir_str, double scan_period)
     for (std::size_t i = 0; i < ds->scan_files_.size(); ++i)
       ds->scan_stamps_.push_back(static_cast<double>(i) * scan_period);
 
-  DatasetInfo& info = ds->info_;
-  info.kind = fs::path(ds->scan_files_.front()).extension() == ".bin"
-                  ? "scan folder (KITTI .bin)"
-                  : "scan folder (PCD)";
-  info.path = dir_str;
-  info.num_scans = ds->scan_files_.size();
-  info.first_stamp = ds->scan_stamps_.front();
-  info.last_stamp = ds->scan_stamps_.back();
+  ds->fillInfo(fs::path(ds->scan_files_.front()).extension() == ".bin"
+                   ? "scan folder (KITTI .bin)"
+                   : "scan folder (PCD)",
+               dir_str);
   return ds;
-}
-
-const DatasetInfo&
-ScanFolderDataset::info() const
-{
-  return info_;
-}
-
-Frame
-ScanFolderDataset::frame(std::size_t i) const
-{
-  if (i >= scan_files_.size())
-    throw std::out_of_range("ScanFolderDataset::frame: index " + std::to_string(i)
-                            + " out of range (" + std::to_string(scan_files_.size())
-                            + " scans in " + info_.path + ")");
-  return detail::loadFrame(i, scan_stamps_[i], scan_files_[i], gnss_, imu_);
-}
-
-const std::vector<GnssFix>&
-ScanFolderDataset::gnss() const
-{
-  return gnss_;
-}
-
-const std::vector<ImuSample>&
-ScanFolderDataset::imu() const
-{
-  return imu_;
-}
-
-const std::string&
-ScanFolderDataset::stampSource() const
-{
-  return stamp_source_;
 }
 
 } // namespace io

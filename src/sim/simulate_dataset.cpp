@@ -1,4 +1,4 @@
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_writer.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 #include <pcl_penalty_icp/sim/simulation.h>
 

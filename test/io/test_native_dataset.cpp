@@ -1,5 +1,6 @@
 #include <pcl_penalty_icp/io/enu.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
+#include <pcl_penalty_icp/io/native_dataset_writer.h>
 
 #include "io_test_util.h"
 

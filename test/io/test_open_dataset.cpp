@@ -1,5 +1,5 @@
 #include <pcl_penalty_icp/io/cloud_io.h>
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_writer.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
 
 #include "io_test_util.h"

@@ -5,7 +5,7 @@
 #include "../io/io_test_util.h"
 #include "mapper_test_metrics.h"
 
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/mapper/mapper.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 

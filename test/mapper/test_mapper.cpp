@@ -3,7 +3,7 @@
 // is mapped once; the tests read the shared results.
 #include "mapper_test_runs.h"
 
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/mapper/mapper.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>
 

@@ -1,6 +1,6 @@
 // simulateDataset: same seed same bytes, different seeds different data, and the
 // written dataset reads back identically through io::NativeDataset.
-#include <pcl_penalty_icp/io/native_dataset.h>
+#include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 #include <pcl_penalty_icp/sim/simulation.h>
 

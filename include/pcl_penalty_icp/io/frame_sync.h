@@ -7,6 +7,7 @@
 #include <pcl_penalty_icp/io/frame.h>
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace pcl_penalty_icp {
@@ -15,6 +16,19 @@ namespace io {
 /** \brief Checks that stamps are finite and strictly increasing; throws
  * std::runtime_error naming `what` and the first offending index otherwise. */
 void checkMonotonic(const std::vector<double>& stamps, const std::string& what);
+
+/** \brief checkMonotonic on the `stamp` members of `records` (GNSS fixes, IMU
+ * samples, stamped poses). */
+template <typename Record>
+void
+checkMonotonicStamps(const std::vector<Record>& records, const std::string& what)
+{
+  std::vector<double> stamps;
+  stamps.reserve(records.size());
+  for (const auto& r : records)
+    stamps.push_back(r.stamp);
+  checkMonotonic(stamps, what);
+}
 
 /** \brief The fix nearest to `stamp` if it lies within `max_dt` seconds (a dropout
  * otherwise). `fixes` must be sorted by stamp. Fixes with status NoFix are skipped. */

@@ -15,8 +15,8 @@
  */
 #pragma once
 
-#include <pcl_penalty_icp/io/dataset.h>
 #include <pcl_penalty_icp/io/kitti_raw_format.h>
+#include <pcl_penalty_icp/io/scan_file_dataset.h>
 
 #include <optional>
 
@@ -24,34 +24,32 @@ namespace pcl_penalty_icp {
 namespace io {
 
 /** \brief KITTI raw drive reader (scans read lazily in frame()). */
-class KittiRawDataset : public Dataset
+class KittiRawDataset : public ScanFileDataset
 {
 public:
+  using Ptr = pcl::shared_ptr<KittiRawDataset>;
+  using ConstPtr = pcl::shared_ptr<const KittiRawDataset>;
+
   /** \brief Opens DRIVE; the ENU origin is `enu_origin` or the first OXTS fix. Throws
    * std::runtime_error naming the file and the problem. */
-  static std::shared_ptr<KittiRawDataset>
-  open(const std::string& drive_dir,
-       const std::optional<Eigen::Vector3d>& enu_origin = std::nullopt);
+  static Ptr open(const std::string& drive_dir,
+                  const std::optional<Eigen::Vector3d>& enu_origin = std::nullopt);
 
   /** \brief True when DRIVE has an `oxts/data` folder. */
   static bool looksLike(const std::string& drive_dir);
 
-  const DatasetInfo& info() const override;
-  Frame frame(std::size_t i) const override;
-  const std::vector<GnssFix>& gnss() const override;
-  const std::vector<ImuSample>& imu() const override;
-
   /** \brief The parsed OXTS records, in stamp order. */
-  const std::vector<OxtsRecord>& oxts() const;
+  const std::vector<OxtsRecord>&
+  oxts() const
+  {
+    return oxts_;
+  }
 
 private:
-  KittiRawDataset() = default;
-  DatasetInfo info_;
-  std::vector<double> scan_stamps_;
-  std::vector<std::string> scan_files_;
+  KittiRawDataset()
+  : ScanFileDataset(ScanFormat::ByExtension)
+  {}
   std::vector<OxtsRecord> oxts_;
-  std::vector<GnssFix> gnss_;
-  std::vector<ImuSample> imu_;
 };
 
 } // namespace io

@@ -14,7 +14,9 @@
 
 #include <pcl_penalty_icp/io/dataset.h>
 
+#include <memory>
 #include <optional>
+#include <string>
 
 namespace pcl_penalty_icp {
 namespace io {
@@ -40,11 +42,13 @@ struct RosbagOptions
 class RosbagDataset : public Dataset
 {
 public:
+  using Ptr = pcl::shared_ptr<RosbagDataset>;
+  using ConstPtr = pcl::shared_ptr<const RosbagDataset>;
+
   /** \brief Opens `bag_path`. Throws std::runtime_error naming the bag when it cannot
    * be read, a requested topic is missing or of the wrong type, or a message is
    * malformed (non-finite or out-of-range values, unsupported point fields). */
-  static std::shared_ptr<RosbagDataset> open(const std::string& bag_path,
-                                             const RosbagOptions& options = {});
+  static Ptr open(const std::string& bag_path, const RosbagOptions& options = {});
 
   /** \brief True when `path` is a regular file starting with "#ROSBAG V2.0". */
   static bool looksLike(const std::string& path);
@@ -54,22 +58,23 @@ public:
 
   ~RosbagDataset() override;
 
-  const DatasetInfo& info() const override;
-  Frame frame(std::size_t i) const override;
-  const std::vector<GnssFix>& gnss() const override;
-  const std::vector<ImuSample>& imu() const override;
-
   /** \brief The topics actually read (resolved when chosen automatically). */
-  const RosbagOptions& topics() const;
+  const RosbagOptions&
+  topics() const
+  {
+    return topics_;
+  }
+
+protected:
+  void loadScan(std::size_t i,
+                pcl::PointCloud<pcl::PointXYZI>& scan,
+                std::vector<float>& point_time) const override;
 
 private:
   RosbagDataset();
   struct Impl; ///< the open bag and the scan index (librosbag types)
   std::unique_ptr<Impl> impl_;
-  DatasetInfo info_;
   RosbagOptions topics_;
-  std::vector<GnssFix> gnss_;
-  std::vector<ImuSample> imu_;
 };
 
 } // namespace io

@@ -10,40 +10,39 @@
  */
 #pragma once
 
-#include <pcl_penalty_icp/io/dataset.h>
+#include <pcl_penalty_icp/io/scan_file_dataset.h>
 
 namespace pcl_penalty_icp {
 namespace io {
 
-/** \brief Folder-of-scans reader (scans read lazily in frame()). */
-class ScanFolderDataset : public Dataset
+/** \brief Folder-of-scans reader (scans read lazily in frame()); its GNSS and IMU
+ * streams are empty. */
+class ScanFolderDataset : public ScanFileDataset
 {
 public:
+  using Ptr = pcl::shared_ptr<ScanFolderDataset>;
+  using ConstPtr = pcl::shared_ptr<const ScanFolderDataset>;
+
   /** \brief Opens DIR. Throws std::runtime_error naming DIR when it holds no scans or
    * both kinds, or naming the timestamps file when its count disagrees. */
-  static std::shared_ptr<ScanFolderDataset> open(const std::string& dir,
-                                                 double scan_period = 0.1);
+  static Ptr open(const std::string& dir, double scan_period = 0.1);
 
   /** \brief True when DIR directly holds at least one `.bin` or `.pcd` file. */
   static bool looksLike(const std::string& dir);
 
-  const DatasetInfo& info() const override;
-  Frame frame(std::size_t i) const override;
-  const std::vector<GnssFix>& gnss() const override;
-  const std::vector<ImuSample>& imu() const override;
-
   /** \brief Where the stamps came from: a timestamps file path, or "" when they are
    * index * scan_period. */
-  const std::string& stampSource() const;
+  const std::string&
+  stampSource() const
+  {
+    return stamp_source_;
+  }
 
 private:
-  ScanFolderDataset() = default;
-  DatasetInfo info_;
+  ScanFolderDataset()
+  : ScanFileDataset(ScanFormat::ByExtension)
+  {}
   std::string stamp_source_;
-  std::vector<double> scan_stamps_;
-  std::vector<std::string> scan_files_;
-  std::vector<GnssFix> gnss_;  // always empty
-  std::vector<ImuSample> imu_; // always empty
 };
 
 } // namespace io
