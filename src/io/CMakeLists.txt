@@ -1,8 +1,6 @@
 # pcl_penalty_icp::io — frame record, dataset readers and writers, ENU conversion.
 find_package(GeographicLib REQUIRED)
 find_package(yaml-cpp REQUIRED)
-set(PPI_NEEDS_GEOGRAPHICLIB ON CACHE INTERNAL "")
-set(PPI_NEEDS_YAMLCPP ON CACHE INTERNAL "")
 
 add_library(pcl_penalty_icp_io
   dataset.cpp

@@ -1,6 +1,5 @@
 # pcl_penalty_icp::mapper — prior, map index, cut map, Mapper and runMapper.
 find_package(yaml-cpp REQUIRED)
-set(PPI_NEEDS_YAMLCPP ON CACHE INTERNAL "")
 
 add_library(pcl_penalty_icp_mapper
   mapper_config.cpp
