@@ -33,3 +33,8 @@ foreach(module registration io sim mapper eval)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The hostile-input suite runs the example programs.
+if(PCL_PENALTY_ICP_BUILD_EXAMPLES AND TARGET penalty_mapper AND TARGET penalty_icp_pair)
+  add_subdirectory(hostile)
+endif()

@@ -1,0 +1,1 @@
+# Hostile flags, configs and output folders.

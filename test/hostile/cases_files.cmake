@@ -1,0 +1,1 @@
+# Hostile files: scans, streams, manifests, bags, penalty files.
