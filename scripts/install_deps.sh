@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   librosbag-dev libsensor-msgs-dev
   python3-matplotlib
+  clang libclang-rt-14-dev libomp-14-dev  # the sanitizer and fuzzing build (scripts/sanitize.sh)
   pcl-tools  # pcl_viewer, to look at the maps (README)
 )
 missing=()

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# CI's second build: clang with AddressSanitizer and UndefinedBehaviorSanitizer (plus
+# libFuzzer's coverage hooks, so the fuzz targets build in the same tree). Runs the
+# unit tests without the long mapper suites, then each fuzz target for FUZZ_SECONDS
+# (default 30) on a copy of its corpus. Needs the packages of install_deps.sh.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${SANITIZE_BUILD_DIR:-$here/build-sanitize}
+jobs=${JOBS:-$(nproc)}
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+CC=clang CXX=clang++ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPython3_EXECUTABLE=/usr/bin/python3 -DPCL_PENALTY_ICP_BUILD_TESTS=ON \
+  -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" \
+  -DCMAKE_EXE_LINKER_FLAGS="$san" -DCMAKE_SHARED_LINKER_FLAGS="$san"
+cmake --build "$build" -j "$jobs"
+export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# The long mapper suites (minutes each even without sanitizers) and the install test
+# run in the main build only.
+(cd "$build" && ctest --output-on-failure --timeout 900 \
+  -E '^(test_mapper|test_mapper_large|bench_paper_mini|install_and_consume)$')
+if [ -f "$here/test/fuzz/run_fuzz.sh" ]; then
+  bash "$here/test/fuzz/run_fuzz.sh" "$build" "${FUZZ_SECONDS:-30}"
+fi
