@@ -10,9 +10,11 @@
  * penalty_mapper --dataset drive.bag --config mapper.yaml --every 2
  * \endcode
  */
+#include <pcl_penalty_icp/app/cli_checks.h>
 #include <pcl_penalty_icp/app/progress_display.h>
 #include <pcl_penalty_icp/app/sigint_stop.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
+#include <pcl_penalty_icp/mapper/output_folder.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 
@@ -33,13 +35,14 @@ main(int argc, char** argv)
   namespace fs = std::filesystem;
   namespace mp = pcl_penalty_icp::mapper;
   namespace io = pcl_penalty_icp::io;
+  namespace ppi_app = pcl_penalty_icp::app;
   CLI::App app{"Penalty ICP mapper (Babin et al., FSR 2019). Without --dataset it "
                "simulates the built-in `mini` forest and maps it."};
   std::string dataset_path, mode = "penalty", config_path, out;
   std::string preset = "mini";
   std::uint64_t seed = 1;
   std::size_t every = 1, first = 0, max_scans = 0;
-  double epsilon = -1, r_max = -1e9, voxel = -1;
+  double epsilon = 0, r_max = 0, voxel = 0;
   bool no_map = false, quiet = false, online_heading = false;
   io::OpenDatasetOptions open_options;
   app.add_option("--dataset",
@@ -49,15 +52,27 @@ main(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--config", config_path, "YAML file of MapperConfig keys");
   app.add_option("--out", out, "output folder (default: ./penalty_mapper_out)");
-  app.add_option("--every", every, "map one scan in N")->capture_default_str();
-  app.add_option("--first", first, "first scan index")->capture_default_str();
-  app.add_option("--max-scans", max_scans, "stop after this many scans (0 = all)");
-  app.add_option("--epsilon", epsilon, "m, map density (overrides the config)");
-  app.add_option("--r-max", r_max, "m, cut-map radius; <= 0: whole map (overrides)");
-  app.add_option("--voxel", voxel, "m, scan voxel leaf (overrides)");
+  constexpr std::uint64_t kMaxCount = 1000000000000ull;
+  app.add_option("--every", every, "map one scan in N")
+      ->capture_default_str()
+      ->check(ppi_app::count(1, kMaxCount));
+  app.add_option("--first", first, "first scan index")
+      ->capture_default_str()
+      ->check(ppi_app::count(0, kMaxCount));
+  app.add_option("--max-scans", max_scans, "stop after this many scans (0 = all)")
+      ->check(ppi_app::count(0, kMaxCount));
+  // Each overrides its config key only when given; the config's bounds apply.
+  app.add_option("--epsilon", epsilon, "m, map density (overrides the config)")
+      ->check(ppi_app::positiveReal());
+  app.add_option("--r-max", r_max, "m, cut-map radius; <= 0: whole map (overrides)")
+      ->check(ppi_app::finiteReal());
+  app.add_option("--voxel", voxel, "m, scan voxel leaf (overrides)")
+      ->check(ppi_app::positiveReal());
   app.add_option("--preset", preset, "simulated preset when no --dataset is given")
       ->capture_default_str();
-  app.add_option("--seed", seed, "simulation seed")->capture_default_str();
+  app.add_option("--seed", seed, "simulation seed")
+      ->capture_default_str()
+      ->check(ppi_app::count(0, UINT64_MAX));
   app.add_option(
       "--lidar-topic", open_options.bag.points_topic, "ROS bag PointCloud2 topic");
   app.add_option(
@@ -76,21 +91,30 @@ main(int argc, char** argv)
       config = mp::loadMapperConfigYaml(config_path);
     if (app.count("--mode") || config_path.empty())
       config.mode = mp::parseMapperMode(mode);
-    if (epsilon > 0)
+    if (app.count("--epsilon"))
       config.epsilon = epsilon;
-    if (r_max > -1e8)
+    if (app.count("--r-max"))
       config.r_max = r_max;
-    if (voxel > 0)
+    if (app.count("--voxel"))
       config.voxel_leaf = voxel;
-    config.validate();
+    try {
+      config.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string(e.what())
+                               + " (with --epsilon, --voxel, --r-max applied)");
+    }
     if (out.empty())
       out = "penalty_mapper_out";
-    fs::create_directories(out);
+    // Ctrl-C or SIGTERM ends the run after the current scan; what was mapped is still
+    // written (and marked incomplete).
+    const pcl_penalty_icp::app::SigintStop stop;
+    // The run writes into a temporary sibling of `out` that replaces it at the end.
+    mp::OutputFolder folder(out, dataset_path, std::cerr);
 
     if (dataset_path.empty()) {
       auto sim_config = pcl_penalty_icp::sim::presetConfig(preset);
       sim_config.seed = seed;
-      dataset_path = (fs::path(out) / ("sim_" + preset)).string();
+      dataset_path = (fs::path(folder.path()) / ("sim_" + preset)).string();
       std::cout << "No --dataset: simulating the built-in '" << preset
                 << "' preset into " << dataset_path << "\n";
       const auto t0 = std::chrono::steady_clock::now();
@@ -115,15 +139,17 @@ main(int argc, char** argv)
     pcl_penalty_icp::app::ProgressDisplay progress(std::cerr, isatty(fileno(stderr)));
     if (!quiet)
       options.on_progress = std::ref(progress);
-    // Ctrl-C ends the run after the current scan; what was mapped is still written.
-    const pcl_penalty_icp::app::SigintStop sigint;
-    options.stop = &sigint.flag();
-    const mp::RunSummary summary = mp::runMapper(*dataset, config, out, options);
+    options.stop = &stop.flag();
+    const mp::RunSummary summary
+        = mp::runMapper(*dataset, config, folder.path(), options);
+    folder.commit();
     std::cout << summary.text();
-    std::cout << "wrote " << summary.out_dir << "/{"
-              << (options.write_map ? "map.pcd," : "")
-              << "trajectory.tum,scans.csv,summary.txt}\n";
-    return summary.interrupted ? 130 : 0;
+    std::cout << "wrote " << folder.finalPath() << "/{"
+              << (options.write_map && summary.map_points > 0 ? "map.pcd," : "")
+              << "trajectory.tum,scans.csv,summary.txt}"
+              << (summary.interrupted ? " (interrupted: incomplete)" : "") << "\n";
+    // The shell's convention for a run ended by a signal: 128 + its number.
+    return summary.interrupted ? 128 + (stop.signal() ? stop.signal() : SIGINT) : 0;
   } catch (const std::exception& e) {
     std::cerr << "penalty_mapper: " << e.what() << "\n";
     return 1;

@@ -1,4 +1,7 @@
 #include <pcl_penalty_icp/eval/map_metrics.h>
+// Header only (no link to the registration library): carries exceptions out of the
+// parallel regions.
+#include <pcl_penalty_icp/omp_exception.h>
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>
@@ -93,6 +96,7 @@ meanMapEntropy(const pcl::PointCloud<pcl::PointXYZ>& map,
   double sum = 0.0;
   long long used = 0;
   const auto n = static_cast<std::ptrdiff_t>(samples.size());
+  OmpExceptionGuard guard;
 #pragma omp parallel reduction(+ : sum, used)
   {
     pcl::Indices nn;
@@ -100,15 +104,19 @@ meanMapEntropy(const pcl::PointCloud<pcl::PointXYZ>& map,
     Eigen::Matrix3d cov;
 #pragma omp for schedule(dynamic, 256)
     for (std::ptrdiff_t k = 0; k < n; ++k) {
-      if (!neighbourhoodCovariance(*ft.cloud, ft.tree, samples[k], radius, nn, d2, cov))
-        continue;
-      const double det = (two_pi_e * cov).determinant();
-      if (!(det > 0.0) || !std::isfinite(det))
-        continue;
-      sum += 0.5 * std::log(det);
-      ++used;
+      guard.run([&] {
+        if (!neighbourhoodCovariance(
+                *ft.cloud, ft.tree, samples[k], radius, nn, d2, cov))
+          return;
+        const double det = (two_pi_e * cov).determinant();
+        if (!(det > 0.0) || !std::isfinite(det))
+          return;
+        sum += 0.5 * std::log(det);
+        ++used;
+      });
     }
   }
+  guard.rethrow();
   return used == 0 ? std::numeric_limits<double>::quiet_NaN()
                    : sum / static_cast<double>(used);
 }
@@ -129,6 +137,7 @@ planeThickness(const pcl::PointCloud<pcl::PointXYZ>& map,
   // NaN: no neighbourhood; -1: not planar; otherwise sqrt(l1).
   std::vector<double> thickness(samples.size(),
                                 std::numeric_limits<double>::quiet_NaN());
+  OmpExceptionGuard guard;
 #pragma omp parallel
   {
     pcl::Indices nn;
@@ -136,15 +145,19 @@ planeThickness(const pcl::PointCloud<pcl::PointXYZ>& map,
     Eigen::Matrix3d cov;
 #pragma omp for schedule(dynamic, 256)
     for (std::ptrdiff_t k = 0; k < n; ++k) {
-      if (!neighbourhoodCovariance(*ft.cloud, ft.tree, samples[k], radius, nn, d2, cov))
-        continue;
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
-      const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0); // ascending
-      const bool planar = l(2) > 0.0 && l(1) >= planarity.min_l2_over_l3 * l(2)
-                          && l(0) <= planarity.max_l1_over_l2 * l(1);
-      thickness[k] = planar ? std::sqrt(l(0)) : -1.0;
+      guard.run([&] {
+        if (!neighbourhoodCovariance(
+                *ft.cloud, ft.tree, samples[k], radius, nn, d2, cov))
+          return;
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
+        const Eigen::Vector3d l = es.eigenvalues().cwiseMax(0.0); // ascending
+        const bool planar = l(2) > 0.0 && l(1) >= planarity.min_l2_over_l3 * l(2)
+                            && l(0) <= planarity.max_l1_over_l2 * l(1);
+        thickness[k] = planar ? std::sqrt(l(0)) : -1.0;
+      });
     }
   }
+  guard.rethrow();
   std::vector<double> planar;
   planar.reserve(thickness.size());
   for (const double t : thickness) {
@@ -187,10 +200,14 @@ surfaceDistance(
     return s;
   std::vector<double> d(samples.size());
   const auto n = static_cast<std::ptrdiff_t>(samples.size());
+  OmpExceptionGuard guard;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t k = 0; k < n; ++k)
-    d[k] = std::abs(
-        distance_to_true_surface(map[samples[k]].getVector3fMap().cast<double>()));
+    guard.run([&] {
+      d[k] = std::abs(
+          distance_to_true_surface(map[samples[k]].getVector3fMap().cast<double>()));
+    });
+  guard.rethrow();
   s.count = d.size();
   double sum = 0.0, sum2 = 0.0;
   std::size_t in5 = 0, in10 = 0;

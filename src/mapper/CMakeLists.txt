@@ -16,7 +16,9 @@ add_library(pcl_penalty_icp_mapper
   cut_map.cpp
   mapper.cpp
   mapper_outputs.cpp
+  output_folder.cpp
   run_mapper.cpp
+  sanity_checks.cpp
 )
 add_library(pcl_penalty_icp::mapper ALIAS pcl_penalty_icp_mapper)
 target_include_directories(pcl_penalty_icp_mapper PUBLIC

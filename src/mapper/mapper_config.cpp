@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -90,62 +91,74 @@ toString(MapperMode mode)
 void
 MapperConfig::validate() const
 {
-  auto bad = [](const std::string& what) {
-    throw std::invalid_argument("MapperConfig: " + what);
+  auto show = [](double v) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+  };
+  auto bad = [&](const std::string& name, const std::string& rule, double got) {
+    throw std::invalid_argument("MapperConfig: " + name + " must be " + rule + " (got "
+                                + show(got) + ")");
   };
   auto positive = [&](double v, const char* name) {
     if (!(std::isfinite(v) && v > 0.0))
-      bad(std::string(name) + " must be > 0");
+      bad(name, "finite and > 0", v);
   };
-  positive(max_range, "max_range");
-  if (!(min_range >= 0.0 && min_range < max_range))
-    bad("min_range must be in [0, max_range)");
-  positive(voxel_leaf, "voxel_leaf");
-  positive(epsilon, "epsilon");
-  if (!std::isfinite(r_max))
-    bad("r_max must be finite (<= 0 for no cut)");
-  positive(target_leaf, "target_leaf");
-  if (!(tile_size >= 2.0 * target_leaf))
-    bad("tile_size must be >= 2 target_leaf");
-  if (!(rebuild_distance >= 0.0))
-    bad("rebuild_distance must be >= 0");
-  if (rebuild_max_scans < 1)
-    bad("rebuild_max_scans must be >= 1");
-  if (gaussian_k < 3)
-    bad("gaussian_k must be >= 3");
-  if (gaussian_min_neighbours < 3 || gaussian_min_neighbours > gaussian_k)
-    bad("gaussian_min_neighbours must be in [3, gaussian_k]");
-  positive(gaussian_radius, "gaussian_radius");
-  if (icp_max_iterations < 1)
-    bad("icp_max_iterations must be >= 1");
+  // Closed interval; also refuses NaN.
+  auto within = [&](double v, const char* name, double lo, double hi) {
+    if (!(v >= lo && v <= hi))
+      bad(name, "in [" + show(lo) + ", " + show(hi) + "]", v);
+  };
+  auto finite = [&](double v, const char* name, const char* meaning) {
+    if (!std::isfinite(v))
+      bad(name, std::string("finite (") + meaning + ")", v);
+  };
+  // Lengths in m. The lower bounds keep the voxel and tile grids within memory (a
+  // grid of 1 mm cells over a 100 m scan is already 10^15 cells of hash keys).
+  within(max_range, "max_range", 1e-3, 1e4);
+  within(min_range, "min_range", 0.0, max_range);
+  if (!(min_range < max_range))
+    bad("min_range", "< max_range (" + show(max_range) + ")", min_range);
+  within(voxel_leaf, "voxel_leaf", 1e-3, 1e3);
+  within(epsilon, "epsilon", 1e-3, 1e3);
+  finite(r_max, "r_max", "<= 0 for the whole map");
+  within(target_leaf, "target_leaf", 1e-2, 1e3);
+  within(tile_size, "tile_size", 2.0 * target_leaf, 1e5);
+  within(rebuild_distance, "rebuild_distance", 0.0, 1e6);
+  within(rebuild_max_scans, "rebuild_max_scans", 1, 1e6);
+  // Every Gaussian query block holds k neighbours per point: a k of millions asks for
+  // gigabytes per thread.
+  within(gaussian_k, "gaussian_k", 3, kMaxGaussianK);
+  within(gaussian_min_neighbours, "gaussian_min_neighbours", 3, gaussian_k);
+  within(gaussian_radius, "gaussian_radius", 1e-3, 1e3);
+  within(icp_max_iterations, "icp_max_iterations", 1, 10000);
   positive(icp_max_correspondence_distance, "icp_max_correspondence_distance");
   positive(icp_translation_epsilon, "icp_translation_epsilon");
   positive(icp_rotation_epsilon, "icp_rotation_epsilon");
-  if (!(scale >= 0.0))
-    bad("scale must be >= 0");
+  if (!(std::isfinite(scale) && scale >= 0.0))
+    bad("scale", "finite and >= 0 (0: from the cut map)", scale);
   positive(robust_kernel.scale, "robust_kernel.scale");
   positive(heading_estimation_distance, "heading_estimation_distance");
   positive(moving_speed, "moving_speed");
   positive(heading_track_segment, "heading_track_segment");
-  if (!(heading_correction_gain >= 0.0 && heading_correction_gain <= 1.0))
-    bad("heading_correction_gain must be in [0, 1]");
+  within(heading_correction_gain, "heading_correction_gain", 0.0, 1.0);
   positive(prior_gnss_max_sigma, "prior_gnss_max_sigma");
   positive(prior_accel_sigma, "prior_accel_sigma");
   positive(gnss_error_correlation_s, "gnss_error_correlation_s");
   positive(gnss_gate_sigmas, "gnss_gate_sigmas");
-  if (gnss_gate_max_rejections < 1)
-    throw std::invalid_argument("MapperConfig: gnss_gate_max_rejections must be >= 1");
-  if (!std::isfinite(map_anchor_distance))
-    bad("map_anchor_distance must be finite (<= 0: anchor on the first fix)");
+  within(gnss_gate_max_rejections, "gnss_gate_max_rejections", 1, 1e6);
+  finite(map_anchor_distance, "map_anchor_distance", "<= 0: anchor on the first fix");
   positive(attitude.gravity_arm, "attitude.gravity_arm");
   positive(attitude.heading_arm, "attitude.heading_arm");
   positive(attitude.roll_pitch_stddev, "attitude.roll_pitch_stddev");
   positive(attitude.heading_stddev, "attitude.heading_stddev");
   positive(gnss_covariance_scale, "gnss_covariance_scale");
-  if (!(min_correspondence_ratio >= 0.0 && min_correspondence_ratio <= 1.0))
-    bad("min_correspondence_ratio must be in [0, 1]");
+  within(static_cast<double>(min_correspondences), "min_correspondences", 0, 1e9);
+  within(min_correspondence_ratio, "min_correspondence_ratio", 0.0, 1.0);
   positive(fallback_max_translation, "fallback_max_translation");
   positive(fallback_max_rotation_deg, "fallback_max_rotation_deg");
+  within(static_cast<double>(min_scan_points), "min_scan_points", 0, 1e9);
 }
 
 namespace {
@@ -264,17 +277,30 @@ readMapping(const YAML::Node& node,
             const std::string& path,
             MapperConfig& config)
 {
+  std::set<std::string> seen;
   for (const auto& kv : node) {
-    const std::string key = prefix + kv.first.as<std::string>();
-    if (kv.second.IsMap()) {
-      if (key != "attitude" && key != "robust_kernel")
-        throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
+    if (!kv.first.IsScalar())
+      throw std::runtime_error(path + ": a mapper config key must be a name");
+    const std::string name = kv.first.as<std::string>();
+    const std::string key = prefix + name;
+    if (!seen.insert(name).second)
+      throw std::runtime_error(path + ": mapper config key '" + key
+                               + "' is given twice");
+    const bool section = key == "attitude" || key == "robust_kernel";
+    if (section) {
+      if (!kv.second.IsMap())
+        throw std::runtime_error(path + ": mapper config key '" + key
+                                 + "' must be a mapping of its sub-keys");
       readMapping(kv.second, key + ".", path, config);
       continue;
     }
-    const auto it = fields().find(key);
+    const auto it = name.find('.') == std::string::npos ? fields().find(key)
+                                                         : fields().end();
     if (it == fields().end())
       throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
+    if (!kv.second.IsScalar())
+      throw std::runtime_error(path + ": bad value for '" + key
+                               + "': expected a single value");
     try {
       it->second.read(config, kv.second);
     } catch (const std::exception& e) {
@@ -295,8 +321,10 @@ loadMapperConfigYaml(const std::string& path)
     throw std::runtime_error(path + ": cannot read mapper config: " + e.what());
   }
   MapperConfig config;
+  // An empty file is more likely a truncated or wrong one than a request for the
+  // defaults, which a run without --config gives.
   if (root.IsNull())
-    return config;
+    throw std::runtime_error(path + ": mapper config is empty (no keys)");
   if (!root.IsMap())
     throw std::runtime_error(path + ": mapper config must be a YAML mapping");
   readMapping(root, "", path, config);

@@ -54,7 +54,16 @@ RunSummary::text() const
      << "elapsed              " << elapsed_s << " s\n"
      << "time per scan        median " << median_time_per_scan_ms << " ms, mean "
      << mean_time_per_scan_ms << " ms\n"
-     << "interrupted          " << (interrupted ? "yes" : "no") << "\n";
+     << "interrupted          " << (interrupted ? "yes" : "no") << "\n"
+     << "complete             ";
+  if (interrupted)
+    os << "no (interrupted at scan index " << stopped_at_index
+       << ": the outputs hold the " << scans_processed << " scans mapped before it)\n";
+  else
+    os << "yes\n";
+  os << "warnings             " << warnings.size() << "\n";
+  for (const std::string& w : warnings)
+    os << "warning              " << w << "\n";
   return os.str();
 }
 

@@ -1,4 +1,5 @@
 #include <pcl_penalty_icp/mapper/run_mapper.h>
+#include <pcl_penalty_icp/mapper/sanity_checks.h>
 
 #include <algorithm>
 #include <chrono>
@@ -49,6 +50,7 @@ runMapper(const io::Dataset& dataset,
   RunSummary summary;
   summary.scans_in_dataset = dataset.size();
   Mapper mapper(config, dataset.info().extrinsics);
+  SanityChecks checks(dataset.info().extrinsics);
   if (options.heading_from_streams)
     headingFromStreams(dataset, config, mapper, log);
   const std::size_t every = std::max<std::size_t>(1, options.every_n);
@@ -72,9 +74,12 @@ runMapper(const io::Dataset& dataset,
   for (std::size_t i = options.first; i < dataset.size() && done < total; i += every) {
     if (options.stop && options.stop->load()) {
       summary.interrupted = true;
+      summary.stopped_at_index = i;
       break;
     }
-    mapper.process(dataset.frame(i));
+    const io::Frame frame = dataset.frame(i);
+    checks.observe(frame);
+    mapper.process(frame);
     ++done;
     progress.done = done;
     progress.elapsed_s = secondsSince(t0);
@@ -85,6 +90,9 @@ runMapper(const io::Dataset& dataset,
     log << "interrupted after " << done << " scans; writing what was mapped\n";
   summary.scans_processed = done;
   summary.elapsed_s = secondsSince(t0);
+  summary.warnings = checks.finish(dataset.gnss(), dataset.imu(), mapper.trajectory());
+  for (const std::string& w : summary.warnings)
+    log << "warning: " << w << "\n";
   writeMapperOutputs(mapper, out_dir, options.write_map, summary);
   return summary;
 }

@@ -1,5 +1,8 @@
 #include <pcl_penalty_icp/sim/lidar.h>
 #include <pcl_penalty_icp/sim/random.h>
+// Header only (no link to the registration library): carries exceptions out of the
+// ray-casting region.
+#include <pcl_penalty_icp/omp_exception.h>
 
 #include <algorithm>
 #include <cmath>
@@ -111,39 +114,43 @@ Lidar::scan(const World& world,
   std::vector<float> range(n, -1.0f), intensity(n, 0.0f);
   std::vector<unsigned char> is_snow(n, 0);
   const Eigen::Isometry3d T0 = T_map_lidar(stamp);
+  OmpExceptionGuard guard;
 #pragma omp parallel for schedule(dynamic, 8)
   for (int c = 0; c < columns_; ++c) {
-    const Eigen::Isometry3d T
-        = motion_distortion ? T_map_lidar(stamp + columnTime(c)) : T0;
-    Ray ray;
-    ray.origin = T.translation();
-    for (int b = 0; b < nb; ++b) {
-      const std::size_t k = static_cast<std::size_t>(c) * nb + b;
-      ray.direction = T.linear() * directions_[k];
-      const RayHit hit = world.castRay(ray, config_.max_range_m + 1.0, 1e-3);
-      double r = hit.hit ? hit.range : -1.0;
-      double base = 0.0, cosine = 1.0;
-      if (hit.hit) {
-        base = baseIntensity(hit.material);
-        cosine = std::abs(hit.normal.dot(ray.direction));
+    guard.run([&] {
+      const Eigen::Isometry3d T
+          = motion_distortion ? T_map_lidar(stamp + columnTime(c)) : T0;
+      Ray ray;
+      ray.origin = T.translation();
+      for (int b = 0; b < nb; ++b) {
+        const std::size_t k = static_cast<std::size_t>(c) * nb + b;
+        ray.direction = T.linear() * directions_[k];
+        const RayHit hit = world.castRay(ray, config_.max_range_m + 1.0, 1e-3);
+        double r = hit.hit ? hit.range : -1.0;
+        double base = 0.0, cosine = 1.0;
+        if (hit.hit) {
+          base = baseIntensity(hit.material);
+          cosine = std::abs(hit.normal.dot(ray.direction));
+        }
+        if (snow_range[k] > 0.0f && (r < 0.0 || snow_range[k] < r)) {
+          r = snow_range[k];
+          base = baseIntensity(Material::Flake);
+          cosine = 1.0;
+          is_snow[k] = 1;
+        }
+        if (r < 0.0)
+          continue;
+        const double measured = r + range_noise[k];
+        if (measured < config_.min_range_m || measured > config_.max_range_m)
+          continue;
+        range[k] = static_cast<float>(measured);
+        const double value = base * (0.35 + 0.65 * std::sqrt(cosine)) / (1.0 + r / 80.0)
+                             + intensity_noise[k];
+        intensity[k] = static_cast<float>(std::round(std::clamp(value, 0.0, 255.0)));
       }
-      if (snow_range[k] > 0.0f && (r < 0.0 || snow_range[k] < r)) {
-        r = snow_range[k];
-        base = baseIntensity(Material::Flake);
-        cosine = 1.0;
-        is_snow[k] = 1;
-      }
-      if (r < 0.0)
-        continue;
-      const double measured = r + range_noise[k];
-      if (measured < config_.min_range_m || measured > config_.max_range_m)
-        continue;
-      range[k] = static_cast<float>(measured);
-      const double value = base * (0.35 + 0.65 * std::sqrt(cosine)) / (1.0 + r / 80.0)
-                           + intensity_noise[k];
-      intensity[k] = static_cast<float>(std::round(std::clamp(value, 0.0, 255.0)));
-    }
+    });
   }
+  guard.rethrow();
 
   LidarScan out;
   out.num_rays = n;

@@ -15,3 +15,4 @@ add_test(NAME install_and_consume
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -P ${PROJECT_SOURCE_DIR}/test/consumer/run_consumer.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
+ppi_add_test(test_omp_exception test_omp_exception.cpp LIBS ${CORE})

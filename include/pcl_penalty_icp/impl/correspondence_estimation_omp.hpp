@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl_penalty_icp/omp_exception.h>
+
 namespace pcl_penalty_icp {
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -39,6 +41,7 @@ CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>::determineCorrespo
   // 80k-300k point cut map take ~35 ms per scan with two threads, ~50 ms serial. A
   // per-query search method is ~6x slower and always runs in parallel.
   const bool parallel = search->expensiveQueries() || n >= 2048;
+  OmpExceptionGuard guard;
 #pragma omp parallel if (parallel)
   {
     std::vector<float> xyz;
@@ -47,29 +50,32 @@ CorrespondenceEstimationOMP<PointSource, PointTarget, Scalar>::determineCorrespo
     std::vector<float> d2;
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t b = 0; b < n; b += block) {
-      const std::ptrdiff_t end = std::min(n, b + block);
-      xyz.clear();
-      row.clear();
-      for (std::ptrdiff_t i = b; i < end; ++i) {
-        const PointSource& ps = (*input_)[(*indices_)[i]];
-        if (!std::isfinite(ps.x) || !std::isfinite(ps.y) || !std::isfinite(ps.z))
-          continue;
-        xyz.insert(xyz.end(), {ps.x, ps.y, ps.z});
-        row.push_back(i);
-      }
-      nn.resize(row.size());
-      d2.resize(row.size());
-      search->knnSearch(xyz.data(), row.size(), 1, nn.data(), d2.data());
-      for (std::size_t r = 0; r < row.size(); ++r) {
-        if (nn[r] == Search::npos || d2[r] > max_dist_sqr)
-          continue;
-        const std::ptrdiff_t i = row[r];
-        found[i] = pcl::Correspondence(
-            (*indices_)[i], static_cast<pcl::index_t>(nn[r]), d2[r]);
-        ok[i] = 1;
-      }
+      guard.run([&] {
+        const std::ptrdiff_t end = std::min(n, b + block);
+        xyz.clear();
+        row.clear();
+        for (std::ptrdiff_t i = b; i < end; ++i) {
+          const PointSource& ps = (*input_)[(*indices_)[i]];
+          if (!std::isfinite(ps.x) || !std::isfinite(ps.y) || !std::isfinite(ps.z))
+            continue;
+          xyz.insert(xyz.end(), {ps.x, ps.y, ps.z});
+          row.push_back(i);
+        }
+        nn.resize(row.size());
+        d2.resize(row.size());
+        search->knnSearch(xyz.data(), row.size(), 1, nn.data(), d2.data());
+        for (std::size_t r = 0; r < row.size(); ++r) {
+          if (nn[r] == Search::npos || d2[r] > max_dist_sqr)
+            continue;
+          const std::ptrdiff_t i = row[r];
+          found[i] = pcl::Correspondence(
+              (*indices_)[i], static_cast<pcl::index_t>(nn[r]), d2[r]);
+          ok[i] = 1;
+        }
+      });
     }
   }
+  guard.rethrow();
   correspondences.clear();
   correspondences.reserve(n);
   for (std::ptrdiff_t i = 0; i < n; ++i)

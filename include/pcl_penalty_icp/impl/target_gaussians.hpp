@@ -2,6 +2,7 @@
 
 #include <pcl/common/centroid.h>
 
+#include <pcl_penalty_icp/omp_exception.h>
 #include <pcl_penalty_icp/search/search_method_batch.h>
 
 #include <algorithm>
@@ -69,6 +70,7 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
   const int k = std::max(params.k_neighbours, 1);
   const auto n = static_cast<std::ptrdiff_t>(cloud.size());
   const std::ptrdiff_t block = 128;
+  OmpExceptionGuard guard;
 #pragma omp parallel if (n >= detail::kParallelGaussians)
   {
     std::vector<float> xyz;
@@ -77,28 +79,31 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
     std::vector<float> d2;
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t b = 0; b < n; b += block) {
-      xyz.clear();
-      row.clear();
-      for (std::ptrdiff_t i = b; i < std::min(n, b + block); ++i) {
-        const PointT& p = cloud[i];
-        if (!detail::isFinitePoint(p))
-          continue;
-        xyz.insert(xyz.end(), {p.x, p.y, p.z});
-        row.push_back(i);
-      }
-      nn.resize(row.size() * k);
-      d2.resize(row.size() * k);
-      search.knnSearch(xyz.data(), row.size(), k, nn.data(), d2.data());
-      for (std::size_t r = 0; r < row.size(); ++r) {
-        const std::size_t* row_nn = nn.data() + r * k;
-        // Neighbours come closest first; those not found are npos, at the end.
-        const int found = static_cast<int>(
-            std::find(row_nn, row_nn + k, BatchSearch<PointT>::npos) - row_nn);
-        out[row[r]] = detail::gaussianFromNeighbours(
-            cloud, cloud[row[r]], row_nn, d2.data() + r * k, found, params);
-      }
+      guard.run([&] {
+        xyz.clear();
+        row.clear();
+        for (std::ptrdiff_t i = b; i < std::min(n, b + block); ++i) {
+          const PointT& p = cloud[i];
+          if (!detail::isFinitePoint(p))
+            continue;
+          xyz.insert(xyz.end(), {p.x, p.y, p.z});
+          row.push_back(i);
+        }
+        nn.resize(row.size() * k);
+        d2.resize(row.size() * k);
+        search.knnSearch(xyz.data(), row.size(), k, nn.data(), d2.data());
+        for (std::size_t r = 0; r < row.size(); ++r) {
+          const std::size_t* row_nn = nn.data() + r * k;
+          // Neighbours come closest first; those not found are npos, at the end.
+          const int found = static_cast<int>(
+              std::find(row_nn, row_nn + k, BatchSearch<PointT>::npos) - row_nn);
+          out[row[r]] = detail::gaussianFromNeighbours(
+              cloud, cloud[row[r]], row_nn, d2.data() + r * k, found, params);
+        }
+      });
     }
   }
+  guard.rethrow();
 }
 
 template <typename PointT,

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pcl_penalty_icp/omp_exception.h>
+
 #include <pcl/console/print.h>
 #include <pcl/type_traits.h>
 
@@ -92,59 +94,63 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   // scheduler time slice (measured ~5 ms per region, 2 cores, load 5): more than the
   // whole sum for a few thousand pairs (~1 ms). Threads only for large sums.
   const bool parallel = n_pairs >= 8 * block;
+  OmpExceptionGuard guard;
 #pragma omp parallel for schedule(dynamic, 1) if (parallel)
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
-    NormalEquations& local = partial[b];
-    std::size_t& local_used = partial_used[b];
-    PointGaussian g;
-    const std::ptrdiff_t end = std::min(n_pairs, (b + 1) * block);
-    for (std::ptrdiff_t k = b * block; k < end; ++k) {
-      const Pair& pr = pairs[k];
-      if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size()
-          || !targetGaussian(tgt, pr.tgt, g))
-        continue;
-      const Eigen::Vector3d p = srcPoint(pr.src);
-      const auto& qt = tgt[pr.tgt];
-      const Eigen::Vector3d q(qt.x, qt.y, qt.z);
-      if (!p.allFinite() || !q.allFinite())
-        continue;
-      double uw = 1.0;
-      if (weights_ && static_cast<std::size_t>(pr.src) < weights_->size())
-        uw = (*weights_)[pr.src];
-      if (!(uw > 0.0))
-        continue;
-      const Eigen::Vector3d e = q - p;
-      const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
-      if (mode_ == CostMode::PointToPlane) {
-        // eq. 7: s w (e^T n1)^2
-        const Eigen::Vector3d n1 = N.col(0);
-        const double w = uw * kernel_.weight(sqrt_s * std::abs(n1.dot(e)));
-        local.addTerm(p, q, n1, w * scale_);
-      } else {
-        Eigen::Matrix3d V = N;
-        Eigen::Vector3d l = g.eigenvalues.cast<double>();
-        if (mode_ == CostMode::GaussianToGaussian) {
-          // W = Sigma_q + R Sigma_p R^T, decomposed again (eq. 3).
-          Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
-          if (source_gaussians_
-              && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
-              && (*source_gaussians_)[pr.src].valid)
-            Sp = (*source_gaussians_)[pr.src].covariance();
-          const Eigen::Matrix3d W = g.covariance() + R_abs * Sp * R_abs.transpose();
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(W);
-          V = es.eigenvectors();
-          l = es.eigenvalues().cwiseMax(1e-12);
+    guard.run([&] {
+      NormalEquations& local = partial[b];
+      std::size_t& local_used = partial_used[b];
+      PointGaussian g;
+      const std::ptrdiff_t end = std::min(n_pairs, (b + 1) * block);
+      for (std::ptrdiff_t k = b * block; k < end; ++k) {
+        const Pair& pr = pairs[k];
+        if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size()
+            || !targetGaussian(tgt, pr.tgt, g))
+          continue;
+        const Eigen::Vector3d p = srcPoint(pr.src);
+        const auto& qt = tgt[pr.tgt];
+        const Eigen::Vector3d q(qt.x, qt.y, qt.z);
+        if (!p.allFinite() || !q.allFinite())
+          continue;
+        double uw = 1.0;
+        if (weights_ && static_cast<std::size_t>(pr.src) < weights_->size())
+          uw = (*weights_)[pr.src];
+        if (!(uw > 0.0))
+          continue;
+        const Eigen::Vector3d e = q - p;
+        const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
+        if (mode_ == CostMode::PointToPlane) {
+          // eq. 7: s w (e^T n1)^2
+          const Eigen::Vector3d n1 = N.col(0);
+          const double w = uw * kernel_.weight(sqrt_s * std::abs(n1.dot(e)));
+          local.addTerm(p, q, n1, w * scale_);
+        } else {
+          Eigen::Matrix3d V = N;
+          Eigen::Vector3d l = g.eigenvalues.cast<double>();
+          if (mode_ == CostMode::GaussianToGaussian) {
+            // W = Sigma_q + R Sigma_p R^T, decomposed again (eq. 3).
+            Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
+            if (source_gaussians_
+                && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
+                && (*source_gaussians_)[pr.src].valid)
+              Sp = (*source_gaussians_)[pr.src].covariance();
+            const Eigen::Matrix3d W = g.covariance() + R_abs * Sp * R_abs.transpose();
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(W);
+            V = es.eigenvectors();
+            l = es.eigenvalues().cwiseMax(1e-12);
+          }
+          // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i
+          const Eigen::Vector3d proj = V.transpose() * e;
+          const double m2 = (proj.array().square() / l.array()).sum();
+          const double w = uw * kernel_.weight(std::sqrt(m2));
+          for (int i = 0; i < 3; ++i)
+            local.addTerm(p, q, V.col(i), w / l(i));
         }
-        // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i
-        const Eigen::Vector3d proj = V.transpose() * e;
-        const double m2 = (proj.array().square() / l.array()).sum();
-        const double w = uw * kernel_.weight(std::sqrt(m2));
-        for (int i = 0; i < 3; ++i)
-          local.addTerm(p, q, V.col(i), w / l(i));
+        ++local_used;
       }
-      ++local_used;
-    }
+    });
   }
+  guard.rethrow();
   NormalEquations points(centre);
   std::size_t used = 0;
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {

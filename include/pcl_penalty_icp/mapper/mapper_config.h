@@ -126,14 +126,25 @@ struct MapperConfig
   double fallback_max_rotation_deg = 10.0; ///< away from the prior
   std::size_t min_scan_points = 50; ///< filtered scans with fewer are not registered
 
-  /** \brief Throws std::invalid_argument naming the first bad field. */
+  /// The largest gaussian_k validate() accepts: a Gaussian query block holds k
+  /// neighbours per point and thread.
+  static constexpr int kMaxGaussianK = 1000;
+
+  /** \brief The one check of every field: throws std::invalid_argument naming the
+   * first bad field, the rule and the value. Lengths have bounds that keep the grids
+   * within memory (epsilon and voxel_leaf >= 1 mm, target_leaf >= 1 cm), counts have
+   * upper bounds (gaussian_k <= kMaxGaussianK, icp_max_iterations <= 10000), and
+   * every real must be finite (r_max and map_anchor_distance keep their <= 0
+   * meanings). */
   void validate() const;
 };
 
 /** \brief Reads a YAML mapping whose keys are MapperConfig member names (attitude.*
  * nested under `attitude:`, the kernel as `robust_kernel: {type: huber, scale: 3}`),
- * starting from the defaults. Unknown keys, bad values and unreadable files throw
- * std::runtime_error naming the file and the key. */
+ * starting from the defaults, then validate(). Unknown keys (also dotted ones such as
+ * `attitude.gravity_arm:` at the top: only the nested spelling is read), keys given
+ * twice, values of the wrong type, values validate() refuses, an empty file and
+ * unreadable files throw std::runtime_error naming the file and the key. */
 MapperConfig loadMapperConfigYaml(const std::string& path);
 
 /** \brief The configuration as YAML text (loadMapperConfigYaml reads it back). */

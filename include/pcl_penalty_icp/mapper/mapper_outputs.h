@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace pcl_penalty_icp {
 namespace mapper {
@@ -34,7 +35,12 @@ struct RunSummary
   double elapsed_s = 0.0;
   double median_time_per_scan_ms = 0.0;
   double mean_time_per_scan_ms = 0.0;
+  /// Stopped by a stop request (summary.txt: complete no) before mapping all scans.
   bool interrupted = false;
+  /// The dataset index of the first scan not mapped when interrupted.
+  std::size_t stopped_at_index = 0;
+  /// Implausible but legal inputs (SanityChecks), one line each.
+  std::vector<std::string> warnings;
   std::string map_path, trajectory_path, scans_csv_path, summary_path;
 
   /** \brief The summary.txt text. */

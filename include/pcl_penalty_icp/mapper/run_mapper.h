@@ -50,8 +50,10 @@ struct RunOptions
 
 /** \brief Maps `dataset` and writes into `out_dir` (see writeMapperOutputs). On
  * `stop` it stops after the current scan and still writes everything mapped so
- * far (summary.interrupted). Throws std::runtime_error for I/O errors (reading
- * a frame or writing a file) naming the file. */
+ * far (summary.interrupted; summary.txt says `complete no` and where it stopped).
+ * Implausible inputs (SanityChecks) are logged and listed in summary.warnings. Throws
+ * std::runtime_error for I/O errors (reading a frame or writing a file) naming the
+ * file. */
 RunSummary runMapper(const io::Dataset& dataset,
                      const MapperConfig& config,
                      const std::string& out_dir,
