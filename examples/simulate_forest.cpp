@@ -7,6 +7,7 @@
  * simulate_forest --preset mini --seed 1 --every 1 --out /tmp/mini
  * \endcode
  */
+#include <pcl_penalty_icp/app/cli_checks.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 
 #include <CLI/CLI.hpp>
@@ -26,8 +27,9 @@ main(int argc, char** argv)
   std::uint64_t seed = 1;
   int every = 1;
   std::size_t max_scans = 0;
-  double snow = -1.0;
-  double yaw_offset = -1000.0;
+  double snow = 0.0;
+  double yaw_offset = 0.0;
+  namespace ppi_app = pcl_penalty_icp::app;
   bool distortion = false;
   bool optimistic = false;
   bool quiet = false;
@@ -35,13 +37,20 @@ main(int argc, char** argv)
   app.add_option("--preset", preset, "mini, lake, forest or skidoo")
       ->capture_default_str();
   app.add_option("--seed", seed, "random seed (same seed, same bytes)")
-      ->capture_default_str();
-  app.add_option("--every", every, "write one scan in N")->capture_default_str();
+      ->capture_default_str()
+      ->check(ppi_app::count(0, UINT64_MAX));
+  app.add_option("--every", every, "write one scan in N")
+      ->capture_default_str()
+      ->check(ppi_app::count(1, 1000000));
   app.add_option("--out", out, "output dataset folder")->required();
-  app.add_option("--max-scans", max_scans, "stop after this many scans (0 = all)");
+  app.add_option("--max-scans", max_scans, "stop after this many scans (0 = all)")
+      ->check(ppi_app::count(0, 1000000000000ull));
   app.add_option("--name", name, "dataset name (default sim_<preset>)");
-  app.add_option("--snow", snow, "falling-snow returns, probability per ray");
-  app.add_option("--yaw-offset", yaw_offset, "magnetometer heading offset, deg");
+  // Each overrides the preset only when given.
+  app.add_option("--snow", snow, "falling-snow returns, probability per ray")
+      ->check(ppi_app::finiteReal(0.0, 1.0));
+  app.add_option("--yaw-offset", yaw_offset, "magnetometer heading offset, deg")
+      ->check(ppi_app::finiteReal(-360.0, 360.0));
   app.add_flag("--motion-distortion", distortion, "per-column poses + per-point times");
   app.add_flag("--optimistic-gnss", optimistic, "report GNSS covariance too small");
   app.add_flag("-q,--quiet", quiet, "no progress output");
@@ -56,9 +65,9 @@ main(int argc, char** argv)
     config.gnss.optimistic = optimistic;
     if (!name.empty())
       config.name = name;
-    if (snow >= 0.0)
+    if (app.count("--snow"))
       config.snow_rate = snow;
-    if (yaw_offset > -999.0)
+    if (app.count("--yaw-offset"))
       config.imu.yaw_offset_deg = yaw_offset;
     const sim::ProgressFn progress = [quiet](std::size_t done, std::size_t total) {
       if (!quiet && (done % 50 == 0 || done == total))
