@@ -13,4 +13,5 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     test_map_anchor.cpp
     test_mapper_fallbacks.cpp
     test_real_data.cpp)
+  ppi_add_test(test_run_safety test_run_safety.cpp LIBS pcl_penalty_icp::mapper)
 endif()
