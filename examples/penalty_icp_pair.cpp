@@ -11,6 +11,8 @@
 // (q in the target frame, p in the source frame, covariance upper triangle in m^2).
 // Guess file: 16 numbers, a row-major 4x4 T_target_source.
 #include <pcl_penalty_icp/io/atomic_file.h>
+#include <pcl_penalty_icp/io/cloud_io.h>
+#include <pcl_penalty_icp/io/penalty_file.h>
 #include <pcl_penalty_icp/penalty_icp.h>
 
 #include <pcl/filters/voxel_grid.h>
@@ -20,7 +22,6 @@
 
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 using Point = pcl::PointXYZ;
 using Cloud = pcl::PointCloud<Point>;
@@ -31,36 +32,21 @@ Cloud::Ptr
 loadCloud(const std::string& path)
 {
   auto cloud = pcl::make_shared<Cloud>();
-  if (pcl::io::loadPCDFile(path, *cloud) != 0 || cloud->empty())
-    throw std::runtime_error("cannot read a non-empty point cloud from " + path);
+  pcl_penalty_icp::io::loadCloudPcd(path, *cloud);
+  if (cloud->empty())
+    throw std::runtime_error(path + ": the point cloud is empty");
   return cloud;
 }
 
 pcl_penalty_icp::Penalties
 loadPenalties(const std::string& path)
 {
-  std::ifstream in(path);
-  if (!in)
-    throw std::runtime_error("cannot open penalty file " + path);
   pcl_penalty_icp::Penalties out;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
-      continue;
-    std::istringstream s(line);
-    double v[12];
-    for (double& x : v)
-      if (!(s >> x))
-        throw std::runtime_error(
-            path + ":" + std::to_string(n)
-            + ": expected 12 numbers (q, p, covariance upper triangle)");
-    Eigen::Matrix3d C;
-    C << v[6], v[7], v[8], v[7], v[9], v[10], v[8], v[10], v[11];
+  for (const auto& r : pcl_penalty_icp::io::readPenaltyFile(path)) {
     try {
-      out.emplace_back(
-          Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]), C);
+      out.emplace_back(r.point_map, r.point_scan, r.covariance);
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": " + e.what());
+      throw std::runtime_error(r.where + ": " + e.what());
     }
   }
   return out;

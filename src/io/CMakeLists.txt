@@ -11,6 +11,9 @@ add_library(pcl_penalty_icp_io
   csv_table.cpp
   trajectory_io.cpp
   cloud_io.cpp
+  pcd_check.cpp
+  pcd_blob.cpp
+  penalty_file.cpp
   gnss_status.cpp
   enu.cpp
   kitti_bin.cpp

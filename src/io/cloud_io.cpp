@@ -1,13 +1,15 @@
 #include <pcl_penalty_icp/io/atomic_file.h>
 #include <pcl_penalty_icp/io/cloud_io.h>
 
+#include "pcd_check.h"
+
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/register_point_struct.h>
 
-#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -49,14 +51,6 @@ writeEmptyPcd(const std::string& path, bool with_t)
   out.flush();
   if (!out)
     throw std::runtime_error("write to " + path + " failed");
-}
-
-bool
-hasField(const pcl::PCLPointCloud2& blob, const std::string& name)
-{
-  return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const auto& f) {
-    return f.name == name;
-  });
 }
 
 template <typename CloudT>
@@ -104,12 +98,12 @@ saveScanPcd(const std::string& path,
 }
 
 void
-loadScanPcd(const std::string& path,
-            pcl::PointCloud<pcl::PointXYZI>& scan,
-            std::vector<float>& point_time)
+loadPcdChecked(const std::string& path,
+               double max_abs_coordinate,
+               pcl::PointCloud<pcl::PointXYZI>& scan,
+               std::vector<float>& point_time)
 {
-  if (!std::ifstream(path))
-    throw std::runtime_error(path + ": cannot open PCD file");
+  const detail::PcdLayout layout = detail::checkPcdFile(path);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   int rc = -1;
@@ -122,31 +116,28 @@ loadScanPcd(const std::string& path,
     throw std::runtime_error(path
                              + ": broken PCD file (PCL could not parse the header "
                                "or the data is truncated)");
-  for (const char* f : {"x", "y", "z"})
-    if (!hasField(blob, f))
-      throw std::runtime_error(path + ": PCD has no field '" + f + "'");
-  point_time.clear();
-  if (hasField(blob, "t")) {
-    pcl::PointCloud<detail::PointXYZIT> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    scan.resize(cloud.size());
-    point_time.resize(cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      scan[i].x = cloud[i].x;
-      scan[i].y = cloud[i].y;
-      scan[i].z = cloud[i].z;
-      scan[i].intensity = hasField(blob, "intensity") ? cloud[i].intensity : 0.f;
-      point_time[i] = cloud[i].t;
-    }
-    scan.width = cloud.width;
-    scan.height = cloud.height;
-    scan.is_dense = cloud.is_dense;
-  } else {
-    pcl::fromPCLPointCloud2(blob, scan);
-    if (!hasField(blob, "intensity"))
-      for (auto& p : scan)
-        p.intensity = 0.f;
-  }
+  if (std::uint64_t{blob.width} * blob.height != layout.points)
+    throw std::runtime_error(path + ": broken PCD file: PCL read "
+                             + std::to_string(std::uint64_t{blob.width} * blob.height)
+                             + " points, POINTS says " + std::to_string(layout.points));
+  detail::blobToScan(blob, path, max_abs_coordinate, scan, point_time);
+}
+
+void
+loadScanPcd(const std::string& path,
+            pcl::PointCloud<pcl::PointXYZI>& scan,
+            std::vector<float>& point_time)
+{
+  loadPcdChecked(path, kMaxScanCoordinate, scan, point_time);
+}
+
+void
+loadCloudPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  pcl::PointCloud<pcl::PointXYZI> scan;
+  std::vector<float> point_time;
+  loadPcdChecked(path, kMaxCloudCoordinate, scan, point_time);
+  pcl::copyPointCloud(scan, cloud);
 }
 
 template <typename PointT>

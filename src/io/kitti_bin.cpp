@@ -41,18 +41,28 @@ loadKittiBin(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& scan)
                              + " bytes");
   scan.clear();
   scan.resize(n);
-  bool dense = true;
+  static const char* names[] = {"x", "y", "z", "reflectance"};
   for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const float v = buf[4 * i + k];
+      if (!std::isfinite(v) || (k < 3 && std::abs(v) > kMaxScanCoordinate))
+        throw std::runtime_error(
+            path + ": point " + std::to_string(i) + " has " + names[k] + " = "
+            + std::to_string(v)
+            + (std::isfinite(v) ? ", beyond the plausible "
+                                      + std::to_string(kMaxScanCoordinate) + " m"
+                                : ", not finite")
+            + " (not a KITTI .bin scan, or a corrupt one)");
+    }
     auto& p = scan[i];
     p.x = buf[4 * i];
     p.y = buf[4 * i + 1];
     p.z = buf[4 * i + 2];
     p.intensity = buf[4 * i + 3];
-    dense = dense && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
   }
   scan.width = static_cast<std::uint32_t>(n);
   scan.height = 1;
-  scan.is_dense = dense;
+  scan.is_dense = true;
 }
 
 void

@@ -40,6 +40,33 @@ readVector(const YAML::Node& node, std::size_t n, const std::string& where)
   return v;
 }
 
+/// Sensors on one vehicle sit within this distance of each other (m).
+constexpr double kMaxExtrinsicOffset = 100.0;
+/// How far R^T R may be from I, and det R from 1 (as for a KITTI calibration): a
+/// matrix typed with four digits passes, a scaled or sheared one does not.
+constexpr double kRotationTolerance = 1e-3;
+
+/// A rigid transform: rotation part orthonormal with det +1, last row 0 0 0 1, a
+/// translation within kMaxExtrinsicOffset; throws naming `key`.
+void
+checkRigid(const Eigen::Matrix4d& T, const std::string& key)
+{
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  const double det = R.determinant();
+  if (!(ortho <= kRotationTolerance) || !(std::abs(det - 1.0) <= kRotationTolerance))
+    throw std::runtime_error(
+        key + ": the rotation part is not a rotation (|R^T R - I| = "
+        + std::to_string(ortho) + ", det R = " + std::to_string(det) + ")");
+  if (!((T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() <= kRotationTolerance))
+    throw std::runtime_error(key + ": the last row is not 0 0 0 1");
+  if (T.topRightCorner<3, 1>().norm() > kMaxExtrinsicOffset)
+    throw std::runtime_error(key + ": a translation of "
+                             + std::to_string(T.topRightCorner<3, 1>().norm())
+                             + " m is not on one vehicle (limit "
+                             + std::to_string(kMaxExtrinsicOffset) + " m)");
+}
+
 void
 checkCount(const YAML::Node& counts,
            const char* key,
@@ -101,12 +128,19 @@ NativeDataset::open(const std::string& dir_str)
         Eigen::Matrix4d T;
         for (int k = 0; k < 16; ++k)
           T(k / 4, k % 4) = v[k];
+        checkRigid(T, "extrinsics.T_scan_imu");
         ds->info_.extrinsics.T_scan_imu.matrix() = T;
       }
       if (ex["gnss_lever_arm_scan"]) {
         const auto v = readVector(
             ex["gnss_lever_arm_scan"], 3, "extrinsics.gnss_lever_arm_scan");
         ds->info_.extrinsics.gnss_lever_arm_scan << v[0], v[1], v[2];
+        if (ds->info_.extrinsics.gnss_lever_arm_scan.norm() > kMaxExtrinsicOffset)
+          throw std::runtime_error(
+              "extrinsics.gnss_lever_arm_scan: a lever arm of "
+              + std::to_string(ds->info_.extrinsics.gnss_lever_arm_scan.norm())
+              + " m is not on one vehicle (limit " + std::to_string(kMaxExtrinsicOffset)
+              + " m)");
       }
     }
     if (m["enu_origin"]) {

@@ -1,5 +1,7 @@
 #include "ros_conversions.h"
 
+#include <pcl_penalty_icp/io/cloud_io.h>
+
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -100,8 +102,11 @@ pointCloud2ToScan(const sensor_msgs::PointCloud2& msg,
   const PointField* fi = nullptr;
   const PointField* ft = nullptr;
   double t_scale = 1.0;
+  // All size arithmetic in 64 bits: the message's fields are 32-bit and their
+  // products wrap (width = point_step = 65536 gives 0).
   for (const auto& f : msg.fields) {
-    if (sizeOf(f.datatype) == 0 || f.offset + sizeOf(f.datatype) > msg.point_step)
+    const std::uint64_t size = sizeOf(f.datatype);
+    if (size == 0 || std::uint64_t{f.offset} + size > msg.point_step)
       throw std::runtime_error(where + ": field '" + f.name
                                + "' has an unknown type or lies outside point_step");
     if (f.name == "x")
@@ -121,15 +126,29 @@ pointCloud2ToScan(const sensor_msgs::PointCloud2& msg,
   }
   if (!fx || !fy || !fz)
     throw std::runtime_error(where + ": PointCloud2 has no x, y and z fields");
-  const std::size_t n = static_cast<std::size_t>(msg.width) * msg.height;
-  if (msg.data.size() < static_cast<std::size_t>(msg.row_step) * msg.height
-      || static_cast<std::size_t>(msg.row_step) < msg.width * msg.point_step)
-    throw std::runtime_error(where + ": PointCloud2 data size "
-                             + std::to_string(msg.data.size()) + " does not hold "
+  const std::uint64_t n = std::uint64_t{msg.width} * msg.height;
+  const std::uint64_t row_bytes = std::uint64_t{msg.width} * msg.point_step;
+  if (n > 0 && msg.point_step == 0)
+    throw std::runtime_error(where + ": PointCloud2 has point_step 0 for "
                              + std::to_string(n) + " points");
+  if (n > 0 && std::uint64_t{msg.row_step} < row_bytes)
+    throw std::runtime_error(where + ": PointCloud2 row_step "
+                             + std::to_string(msg.row_step) + " is less than width "
+                             + std::to_string(msg.width) + " x point_step "
+                             + std::to_string(msg.point_step));
+  if (n > 0
+      && std::uint64_t{msg.data.size()}
+             < std::uint64_t{msg.row_step} * (msg.height - 1) + row_bytes)
+    throw std::runtime_error(
+        where + ": PointCloud2 data size " + std::to_string(msg.data.size())
+        + " does not hold " + std::to_string(n) + " points (width "
+        + std::to_string(msg.width) + ", height " + std::to_string(msg.height)
+        + ", row_step " + std::to_string(msg.row_step) + ")");
   scan.clear();
-  scan.reserve(n);
   point_time.clear();
+  if (n == 0)
+    return;
+  scan.reserve(n);
   if (ft)
     point_time.reserve(n);
   bool dense = true;
@@ -144,11 +163,23 @@ pointCloud2ToScan(const sensor_msgs::PointCloud2& msg,
       q.z = static_cast<float>(readValue(p + fz->offset, fz->datatype));
       q.intensity
           = fi ? static_cast<float>(readValue(p + fi->offset, fi->datatype)) : 0.f;
-      dense = dense && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+      for (const float v : {q.x, q.y, q.z}) {
+        if (std::isnan(v))
+          dense = false;
+        else if (!(std::abs(v) <= kMaxScanCoordinate))
+          throw std::runtime_error(where + ": point " + std::to_string(scan.size())
+                                   + " has a coordinate " + std::to_string(v)
+                                   + " beyond the plausible "
+                                   + std::to_string(kMaxScanCoordinate) + " m");
+      }
       scan.push_back(q);
-      if (ft)
-        point_time.push_back(
-            static_cast<float>(readValue(p + ft->offset, ft->datatype) * t_scale));
+      if (ft) {
+        const double t = readValue(p + ft->offset, ft->datatype) * t_scale;
+        if (!std::isfinite(t))
+          throw std::runtime_error(where + ": point " + std::to_string(scan.size() - 1)
+                                   + " has a non-finite time");
+        point_time.push_back(static_cast<float>(t));
+      }
     }
   }
   scan.width = msg.width;

@@ -23,17 +23,43 @@ void saveScanPcd(const std::string& path,
                  const pcl::PointCloud<pcl::PointXYZI>& scan,
                  const std::vector<float>& point_time = {});
 
-/** \brief Reads a PCD scan (ASCII or binary) with at least x y z; intensity is read
- * when present (0 otherwise) and `t` fills `point_time` (left empty without it).
- * Throws std::runtime_error naming `path` when the file is missing, its header or
- * data are broken, or x/y/z are missing. */
+/// Largest |x|, |y| or |z| a scan (sensor frame) may hold: 10 km, far beyond any
+/// lidar's range, so a coordinate past it is garbage (random bytes, 1e30), not a
+/// point.
+constexpr double kMaxScanCoordinate = 1e4;
+/// Largest |x|, |y| or |z| any cloud may hold: a map in UTM coordinates (northing
+/// below 10 000 km) still fits; float32 has no centimetres left beyond it.
+constexpr double kMaxCloudCoordinate = 1e7;
+
+/** \brief Reads a PCD file (ascii, binary or binary_compressed) after checking it: the
+ * header must be consistent (SIZE/TYPE/COUNT per field, POINTS = WIDTH * HEIGHT,
+ * x y z float32 or float64, converted), and the body must hold exactly what the
+ * header says (file size for binary, the compressed sizes for binary_compressed,
+ * checked before anything is allocated, lines and values for ascii). Fields of any
+ * numeric type are converted. intensity is read when present (0 otherwise) and `t`
+ * fills `point_time` (left empty without it). NaN coordinates are kept (PCL's invalid
+ * point); infinite ones or ones beyond `max_abs_coordinate` are refused.
+ * Throws std::runtime_error naming `path`: "<path>: broken PCD file: <reason>", or
+ * "<path>: PCD has no field 'x'". */
+void loadPcdChecked(const std::string& path,
+                    double max_abs_coordinate,
+                    pcl::PointCloud<pcl::PointXYZI>& scan,
+                    std::vector<float>& point_time);
+
+/** \brief A scan: loadPcdChecked with kMaxScanCoordinate. */
 void loadScanPcd(const std::string& path,
                  pcl::PointCloud<pcl::PointXYZI>& scan,
                  std::vector<float>& point_time);
 
+/** \brief Any cloud (a map, a registration input): loadPcdChecked with
+ * kMaxCloudCoordinate, x y z only. */
+void loadCloudPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud);
+
 /** \brief Reads a KITTI velodyne scan: little-endian float32 records x y z
  * reflectance, 16 bytes per point. Throws std::runtime_error naming `path` when the
- * file is missing or its size is not a multiple of 16 bytes (truncated). */
+ * file is missing, its size is not a multiple of 16 bytes (truncated), a value is not
+ * finite (.bin has no invalid-point marker) or a coordinate is beyond
+ * kMaxScanCoordinate (a file of random bytes is refused, not registered). */
 void loadKittiBin(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& scan);
 
 /** \brief Writes a scan in the KITTI .bin layout, atomically. */
