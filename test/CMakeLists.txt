@@ -34,6 +34,9 @@ foreach(module registration io sim mapper eval)
   endif()
 endforeach()
 
+# libFuzzer targets, when the compiler is clang.
+add_subdirectory(fuzz)
+
 # The hostile-input suite runs the example programs.
 if(PCL_PENALTY_ICP_BUILD_EXAMPLES AND TARGET penalty_mapper AND TARGET penalty_icp_pair)
   add_subdirectory(hostile)

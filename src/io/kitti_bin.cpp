@@ -1,6 +1,8 @@
 #include <pcl_penalty_icp/io/atomic_file.h>
 #include <pcl_penalty_icp/io/cloud_io.h>
 
+#include "text_table.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -48,9 +50,9 @@ loadKittiBin(const std::string& path, pcl::PointCloud<pcl::PointXYZI>& scan)
       if (!std::isfinite(v) || (k < 3 && std::abs(v) > kMaxScanCoordinate))
         throw std::runtime_error(
             path + ": point " + std::to_string(i) + " has " + names[k] + " = "
-            + std::to_string(v)
+            + detail::formatDouble(v)
             + (std::isfinite(v) ? ", beyond the plausible "
-                                      + std::to_string(kMaxScanCoordinate) + " m"
+                                      + detail::formatDouble(kMaxScanCoordinate) + " m"
                                 : ", not finite")
             + " (not a KITTI .bin scan, or a corrupt one)");
     }

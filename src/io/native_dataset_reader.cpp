@@ -62,9 +62,9 @@ checkRigid(const Eigen::Matrix4d& T, const std::string& key)
     throw std::runtime_error(key + ": the last row is not 0 0 0 1");
   if (T.topRightCorner<3, 1>().norm() > kMaxExtrinsicOffset)
     throw std::runtime_error(key + ": a translation of "
-                             + std::to_string(T.topRightCorner<3, 1>().norm())
+                             + detail::formatDouble(T.topRightCorner<3, 1>().norm())
                              + " m is not on one vehicle (limit "
-                             + std::to_string(kMaxExtrinsicOffset) + " m)");
+                             + detail::formatDouble(kMaxExtrinsicOffset) + " m)");
 }
 
 void
@@ -138,9 +138,9 @@ NativeDataset::open(const std::string& dir_str)
         if (ds->info_.extrinsics.gnss_lever_arm_scan.norm() > kMaxExtrinsicOffset)
           throw std::runtime_error(
               "extrinsics.gnss_lever_arm_scan: a lever arm of "
-              + std::to_string(ds->info_.extrinsics.gnss_lever_arm_scan.norm())
-              + " m is not on one vehicle (limit " + std::to_string(kMaxExtrinsicOffset)
-              + " m)");
+              + detail::formatDouble(ds->info_.extrinsics.gnss_lever_arm_scan.norm())
+              + " m is not on one vehicle (limit "
+              + detail::formatDouble(kMaxExtrinsicOffset) + " m)");
       }
     }
     if (m["enu_origin"]) {

@@ -1,4 +1,5 @@
 #include "pcd_check.h"
+#include "text_table.h"
 
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>
@@ -90,9 +91,9 @@ blobToScan(const pcl::PCLPointCloud2& blob,
         dense = false;
       else if (!(std::abs(v[k]) <= max_abs_coordinate))
         throw std::runtime_error(path + ": point " + std::to_string(i) + " has "
-                                 + names[k] + " = " + std::to_string(v[k])
+                                 + names[k] + " = " + formatDouble(v[k])
                                  + ", beyond the plausible "
-                                 + std::to_string(max_abs_coordinate) + " m");
+                                 + formatDouble(max_abs_coordinate) + " m");
     }
     if (f[4] && !std::isfinite(v[4]))
       throw std::runtime_error(path + ": point " + std::to_string(i)

@@ -27,6 +27,7 @@ constexpr std::uint64_t kMaxPointSize = 1 << 20;
 /// LZF encodes at most 264 bytes in a 3-byte back reference, so no valid stream
 /// expands more than 88-fold; an uncompressed size claimed beyond that is a lie.
 constexpr std::uint64_t kMaxLzfRatio = 100;
+constexpr std::uint64_t kMaxCompressedPadding = 64 * 1024;
 
 struct Field
 {
@@ -305,7 +306,8 @@ checkPcdFile(const std::string& path)
       compressed = (compressed << 8) | words[k];
       uncompressed = (uncompressed << 8) | words[4 + k];
     }
-    if (compressed + 8 != body)
+    // PCL pads what it writes to whole pages; more than that is not padding.
+    if (compressed + 8 > body || body - compressed - 8 > kMaxCompressedPadding)
       throw broken(path,
                    "binary_compressed data says " + std::to_string(compressed)
                        + " compressed bytes, the file holds "

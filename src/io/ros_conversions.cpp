@@ -1,4 +1,5 @@
 #include "ros_conversions.h"
+#include "text_table.h"
 
 #include <pcl_penalty_icp/io/cloud_io.h>
 
@@ -168,9 +169,9 @@ pointCloud2ToScan(const sensor_msgs::PointCloud2& msg,
           dense = false;
         else if (!(std::abs(v) <= kMaxScanCoordinate))
           throw std::runtime_error(where + ": point " + std::to_string(scan.size())
-                                   + " has a coordinate " + std::to_string(v)
+                                   + " has a coordinate " + formatDouble(v)
                                    + " beyond the plausible "
-                                   + std::to_string(kMaxScanCoordinate) + " m");
+                                   + formatDouble(kMaxScanCoordinate) + " m");
       }
       scan.push_back(q);
       if (ft) {

@@ -1,0 +1,2 @@
+format: pcl_penalty_icp_dataset
+version: 1
