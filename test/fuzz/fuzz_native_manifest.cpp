@@ -16,7 +16,8 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   static const bool ready = [] {
     std::ofstream(ppi_fuzz::scratchDir() / native::kScans)
         << native::kScansHeader << "\n";
-    std::ofstream(ppi_fuzz::scratchDir() / native::kGnss) << native::kGnssHeader << "\n";
+    std::ofstream(ppi_fuzz::scratchDir() / native::kGnss)
+        << native::kGnssHeader << "\n";
     std::ofstream(ppi_fuzz::scratchDir() / native::kImu) << native::kImuHeader << "\n";
     return true;
   }();
