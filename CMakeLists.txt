@@ -13,6 +13,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(PCL_PENALTY_ICP_BUILD_TESTS "Build the GoogleTest suite" OFF)
 option(PCL_PENALTY_ICP_BUILD_EXAMPLES "Build the example programs" OFF)
 option(PCL_PENALTY_ICP_BUILD_BENCHMARKS "Build the benchmark executables" OFF)
+option(PCL_PENALTY_ICP_LONG_TESTS "Build the long mapper suites (minutes each)" ON)
 option(PCL_PENALTY_ICP_WITH_ROSBAG "Build the ROS 1 bag reader when librosbag is found" ON)
 
 # GeographicLib ships only a Find module on Debian.

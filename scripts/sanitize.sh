@@ -10,15 +10,15 @@ jobs=${JOBS:-$(nproc)}
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DPCL_PENALTY_ICP_BUILD_TESTS=ON \
+  -DPCL_PENALTY_ICP_LONG_TESTS=OFF \
   -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" \
   -DCMAKE_EXE_LINKER_FLAGS="$san" -DCMAKE_SHARED_LINKER_FLAGS="$san"
 cmake --build "$build" -j "$jobs"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# The long mapper suites (minutes each even without sanitizers) and the install test
-# run in the main build only.
-(cd "$build" && ctest --output-on-failure --timeout 900 \
-  -E '^(test_mapper|test_mapper_large|bench_paper_mini|install_and_consume)$')
+# The long mapper suites (minutes each even without sanitizers; not built here) and the
+# install test run in the main build only.
+(cd "$build" && ctest --output-on-failure --timeout 900 -E '^install_and_consume$')
 if [ -f "$here/test/fuzz/run_fuzz.sh" ]; then
   bash "$here/test/fuzz/run_fuzz.sh" "$build" "${FUZZ_SECONDS:-30}"
 fi

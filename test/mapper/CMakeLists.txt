@@ -1,8 +1,10 @@
 if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
-  # One ctest: the MiniMapping fixture maps mini four times; once is enough.
-  ppi_add_test(test_mapper test_mapper.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
-  # The checks that need the paper's scale: skidoo and lake, two configurations each.
-  ppi_add_test(test_mapper_large test_mapper_large.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
+  if(PCL_PENALTY_ICP_LONG_TESTS)
+    # One ctest: the MiniMapping fixture maps mini four times; once is enough.
+    ppi_add_test(test_mapper test_mapper.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
+    # The checks that need the paper's scale: skidoo and lake, two configurations each.
+    ppi_add_test(test_mapper_large test_mapper_large.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
+  endif()
   # The mapper's modules on synthetic input and real data, one file per module.
   ppi_add_test(test_mapper_units test_mapper_config.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree)
   target_sources(test_mapper_units PRIVATE
