@@ -5,8 +5,21 @@
 set(mapper $<TARGET_FILE:penalty_mapper>)
 set(pair $<TARGET_FILE:penalty_icp_pair>)
 
+# mapper_dataset_cases(<message prefix regex> <name|why>...): one case per dataset
+# folder @IN@/<name>, each refused with a message "<name>/<prefix><why>".
+function(mapper_dataset_cases prefix)
+  foreach(spec ${ARGN})
+    string(REPLACE "|" ";" parts "${spec}")
+    list(GET parts 0 name)
+    list(GET parts 1 why)
+    ppi_hostile_case(files.${name} RC 1 TIMEOUT 60
+      MESSAGE "${name}/${prefix}${why}"
+      COMMAND ${mapper} --dataset @IN@/${name} --out @OUT@/run --quiet)
+  endforeach()
+endfunction()
+
 # Scan folders whose first scan is bad: one checked reader refuses each.
-foreach(spec
+mapper_dataset_cases("000000\\.pcd: .*"
     "pcd_empty|empty file \\(0 bytes\\)"
     "pcd_text|not a PCD file"
     "pcd_random|not a PCD file"
@@ -24,30 +37,16 @@ foreach(spec
     "pcd_huge|point 1 has x = 1\\.?[0-9]*e\\+30, beyond the plausible 10000 m"
     "pcd_inf|point 1 has x = inf"
     "pcd_no_data_line|the header has no DATA line")
-  string(REPLACE "|" ";" parts "${spec}")
-  list(GET parts 0 name)
-  list(GET parts 1 why)
-  ppi_hostile_case(files.${name} RC 1 TIMEOUT 60
-    MESSAGE "${name}/000000\\.pcd: .*${why}"
-    COMMAND ${mapper} --dataset @IN@/${name} --out @OUT@/run --quiet)
-endforeach()
 
 # KITTI .bin folders: random bytes and absurd values are refused, not registered.
-foreach(spec
+mapper_dataset_cases("000000\\.bin: .*"
     "bin_random|beyond the plausible 10000 m"
     "bin_truncated|not a multiple of 16"
     "bin_huge|point 1 has x = 1\\.?[0-9]*e\\+30"
     "bin_nan|point 1 has x = nan, not finite")
-  string(REPLACE "|" ";" parts "${spec}")
-  list(GET parts 0 name)
-  list(GET parts 1 why)
-  ppi_hostile_case(files.${name} RC 1 TIMEOUT 60
-    MESSAGE "${name}/000000\\.bin: .*${why}"
-    COMMAND ${mapper} --dataset @IN@/${name} --out @OUT@/run --quiet)
-endforeach()
 
 # Native datasets: the manifest's extrinsics must be rigid, the streams well formed.
-foreach(spec
+mapper_dataset_cases(""
     "native_scaled_rotation|manifest\\.yaml: extrinsics\\.T_scan_imu: the rotation part is not a rotation"
     "native_reflection|manifest\\.yaml: extrinsics\\.T_scan_imu: .*det R = -1"
     "native_bad_last_row|manifest\\.yaml: extrinsics\\.T_scan_imu: the last row"
@@ -57,26 +56,12 @@ foreach(spec
     "native_imu_out_of_order|imu\\.csv: stamps out of order at record 2"
     "native_imu_not_unit|imu\\.csv:3: quaternion is not unit"
     "native_scan_bad|scans/000001\\.pcd: broken PCD file: truncated")
-  string(REPLACE "|" ";" parts "${spec}")
-  list(GET parts 0 name)
-  list(GET parts 1 why)
-  ppi_hostile_case(files.${name} RC 1 TIMEOUT 60
-    MESSAGE "${name}/${why}"
-    COMMAND ${mapper} --dataset @IN@/${name} --out @OUT@/run --quiet)
-endforeach()
 
 # KITTI raw drives: a bad OXTS record or a calibration that is not rigid.
-foreach(spec
+mapper_dataset_cases(""
     "kitti_oxts_short|oxts/data/0000000001\\.txt:1: expected 30 fields, found 29"
     "kitti_oxts_nan|oxts/data/0000000001\\.txt:1: field 1 'nan' is not a finite"
     "kitti_calib_not_rotation|calib_imu_to_velo\\.txt:1: R is not a rotation")
-  string(REPLACE "|" ";" parts "${spec}")
-  list(GET parts 0 name)
-  list(GET parts 1 why)
-  ppi_hostile_case(files.${name} RC 1 TIMEOUT 60
-    MESSAGE "${name}/${why}"
-    COMMAND ${mapper} --dataset @IN@/${name} --out @OUT@/run --quiet)
-endforeach()
 
 # penalty_icp_pair: bad clouds as source or target, bad penalty files.
 foreach(spec
