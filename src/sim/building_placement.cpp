@@ -67,7 +67,10 @@ placeBuilding(int b, const Route& route, const Terrain& terrain, Rng& rng)
   OrientedBox box;
   box.yaw = rs.heading + rng.uniform(-0.25, 0.25);
   // Flat (zero height) while it is pushed clear: the clearance test is in the plane.
-  box.half_extent = Eigen::Vector3d(rng.uniform(3.0, 6.0), rng.uniform(2.5, 4.5), 0.0);
+  // Width drawn before length, in sequence (argument order is unspecified).
+  const double half_width = rng.uniform(2.5, 4.5);
+  const double half_length = rng.uniform(3.0, 6.0);
+  box.half_extent = Eigen::Vector3d(half_length, half_width, 0.0);
   const double clearing = route.legs()[rs.leg].clearing_half_width_m;
   const double offset = clearing + rng.uniform(3.0, 8.0) + box.half_extent.y();
   const double height = rng.uniform(3.0, 6.0);

@@ -71,8 +71,10 @@ void
 ForestGrower::tryCell(int i, int j)
 {
   const double cell = grid_.cellSize();
-  const Eigen::Vector2d xy(grid_.x0() + (i + rng_.uniform()) * cell,
-                           grid_.y0() + (j + rng_.uniform()) * cell);
+  // y drawn before x, in sequence (argument order is unspecified).
+  const double v = rng_.uniform();
+  const double u = rng_.uniform();
+  const Eigen::Vector2d xy(grid_.x0() + (i + u) * cell, grid_.y0() + (j + v) * cell);
   const double u_draw = rng_.uniform();
   int nearest = 0;
   const double d = field_.distance(xy, &nearest);

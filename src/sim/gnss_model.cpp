@@ -62,7 +62,7 @@ GnssModel::simulate(
   const double ellipse_angle = rng.uniform(0.0, M_PI);
   const double aspect = rng.uniform(1.0, 1.5);
   std::vector<GnssSample> out;
-  Eigen::Vector3d z(rng.normal(), rng.normal(), rng.normal());
+  Eigen::Vector3d z = rng.normal3();
   double occ_smooth = -1.0;
   double clear_time = c.refix_time_s; // converged before the run starts
   double dropout_until = -1e300;
@@ -118,7 +118,7 @@ GnssModel::simulate(
                                                        : c.correlation_degraded_s;
     const double a = std::exp(-dt / tau);
     const double b = std::sqrt(1.0 - a * a);
-    z = a * z + b * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    z = a * z + b * rng.normal3();
     // Random draws happen unconditionally so the streams stay aligned.
     const double u_outlier = rng.uniform();
     const double outlier_size = rng.uniform(c.outlier_min_m, c.outlier_max_m);

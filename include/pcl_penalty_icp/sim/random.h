@@ -11,6 +11,8 @@
  */
 #pragma once
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -86,6 +88,21 @@ public:
     spare_ = r * std::sin(a);
     has_spare_ = true;
     return r * std::cos(a);
+  }
+
+  /** \brief Three independent standard normals, drawn z first, then y, then x.
+   *
+   * The order is fixed here because the order in which a function's arguments are
+   * evaluated is unspecified in C++ (GCC goes right to left, clang left to right): a
+   * `Vector3d(normal(), normal(), normal())` would give other data for the same seed
+   * under another compiler. */
+  Eigen::Vector3d
+  normal3()
+  {
+    const double z = normal();
+    const double y = normal();
+    const double x = normal();
+    return {x, y, z};
   }
 
   /** \brief Normal with mean `mean` and standard deviation `sigma`. */
