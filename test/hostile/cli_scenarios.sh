@@ -7,7 +7,8 @@ set -uo pipefail
 scenario=$1 sim=$2 mapper=$3 dir=$4
 fail() { echo "CHECK FAILED: $*"; exit 3; }
 scans=12
-[ "$scenario" = sigterm ] || [ "$scenario" = sigint ] && scans=80
+# Long enough (~4 s of mapping on an idle machine) that the signal lands mid-run.
+[ "$scenario" = sigterm ] || [ "$scenario" = sigint ] && scans=300
 "$sim" --preset mini --max-scans "$scans" --out "$dir/ds" -q > /dev/null || fail "simulate_forest"
 out=$dir/out
 case $scenario in
@@ -15,7 +16,13 @@ case $scenario in
     sig=TERM; [ "$scenario" = sigint ] && sig=INT
     "$mapper" --dataset "$dir/ds" --out "$out" -q > "$dir/log" 2>&1 &
     pid=$!
-    sleep 1.5
+    # Signal once the run has started writing (its temporary folder exists), not
+    # after a fixed delay that a fast or a loaded machine would get wrong.
+    for _ in $(seq 600); do
+      [ -d "$out.tmp-$pid" ] && break
+      sleep 0.05
+    done
+    sleep 0.5
     kill -s "$sig" "$pid"
     wait "$pid"; rc=$?
     cat "$dir/log"
