@@ -17,10 +17,11 @@ cmake --build "$build" -j "$jobs"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The long mapper suites (minutes each even without sanitizers; not built here) and the
-# install test run in the main build only; so does the test that needs a huge
-# allocation to throw std::bad_alloc (AddressSanitizer reports it as an error instead).
+# install test run in the main build only; so do the two that simulate whole datasets
+# (minutes each under the sanitizers) and the test that needs a huge allocation to
+# throw std::bad_alloc (AddressSanitizer reports it as an error instead).
 (cd "$build" && ctest --output-on-failure --timeout 900 \
-  -E '^(install_and_consume|OmpExceptions\.AbsurdNeighbourCountIsBadAllocNotTerminate)$')
+  -E '^(install_and_consume|SimDataset\..*|OmpExceptions\.AbsurdNeighbourCountIsBadAllocNotTerminate)$')
 if [ -f "$here/test/fuzz/run_fuzz.sh" ]; then
   bash "$here/test/fuzz/run_fuzz.sh" "$build" "${FUZZ_SECONDS:-30}"
 fi
