@@ -294,8 +294,8 @@ readMapping(const YAML::Node& node,
       readMapping(kv.second, key + ".", path, config);
       continue;
     }
-    const auto it = name.find('.') == std::string::npos ? fields().find(key)
-                                                         : fields().end();
+    const auto it
+        = name.find('.') == std::string::npos ? fields().find(key) : fields().end();
     if (it == fields().end())
       throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
     if (!kv.second.IsScalar())
