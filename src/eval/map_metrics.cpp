@@ -1,11 +1,11 @@
 #include <pcl_penalty_icp/eval/map_metrics.h>
+#include <pcl_penalty_icp/io/cloud_io.h>
 // Header only (no link to the registration library): carries exceptions out of the
 // parallel regions.
 #include <pcl_penalty_icp/omp_exception.h>
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>
-#include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
 
@@ -232,13 +232,23 @@ surfaceDistance(
 pcl::PointCloud<pcl::PointXYZ>::Ptr
 loadMapCloud(const std::string& path)
 {
-  pcl::PCLPointCloud2 blob;
   const auto dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  if (ext == ".pcd") {
+    // The checked reader: a malformed map is refused naming it, never read by PCL.
+    pcl::PointCloud<pcl::PointXYZ> all;
+    io::loadCloudPcd(path, all);
+    out->reserve(all.size());
+    for (const auto& p : all)
+      if (pcl::isFinite(p))
+        out->push_back(p);
+    out->is_dense = true;
+    return out;
+  }
+  pcl::PCLPointCloud2 blob;
   int rc = -1;
-  if (ext == ".pcd")
-    rc = pcl::io::loadPCDFile(path, blob);
-  else if (ext == ".ply")
+  if (ext == ".ply")
     rc = pcl::io::loadPLYFile(path, blob);
   else
     throw std::runtime_error("loadMapCloud: " + path + ": not a .pcd or .ply file");
@@ -253,7 +263,6 @@ loadMapCloud(const std::string& path)
     throw std::runtime_error("loadMapCloud: " + path + " has no x/y/z fields");
   pcl::PointCloud<pcl::PointXYZ> all;
   pcl::fromPCLPointCloud2(blob, all);
-  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   out->reserve(all.size());
   for (const auto& p : all)
     if (pcl::isFinite(p))

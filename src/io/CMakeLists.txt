@@ -12,6 +12,7 @@ add_library(pcl_penalty_icp_io
   trajectory_io.cpp
   cloud_io.cpp
   pcd_check.cpp
+  pcd_body.cpp
   pcd_blob.cpp
   penalty_file.cpp
   gnss_status.cpp
@@ -36,7 +37,8 @@ if(PCL_PENALTY_ICP_WITH_ROSBAG)
   find_package(sensor_msgs QUIET)
   if(rosbag_FOUND AND sensor_msgs_FOUND)
     message(STATUS "pcl_penalty_icp: ROS bag reader enabled (librosbag found)")
-    target_sources(pcl_penalty_icp_io PRIVATE rosbag_dataset.cpp ros_conversions.cpp)
+    target_sources(pcl_penalty_icp_io PRIVATE rosbag_dataset.cpp ros_conversions.cpp
+      ros_wire.cpp)
     target_include_directories(pcl_penalty_icp_io SYSTEM PRIVATE
       ${rosbag_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
     target_link_libraries(pcl_penalty_icp_io PRIVATE

@@ -104,22 +104,7 @@ loadPcdChecked(const std::string& path,
                std::vector<float>& point_time)
 {
   const detail::PcdLayout layout = detail::checkPcdFile(path);
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  int rc = -1;
-  try {
-    rc = reader.read(path, blob);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": broken PCD file (" + e.what() + ")");
-  }
-  if (rc < 0)
-    throw std::runtime_error(path
-                             + ": broken PCD file (PCL could not parse the header "
-                               "or the data is truncated)");
-  if (std::uint64_t{blob.width} * blob.height != layout.points)
-    throw std::runtime_error(path + ": broken PCD file: PCL read "
-                             + std::to_string(std::uint64_t{blob.width} * blob.height)
-                             + " points, POINTS says " + std::to_string(layout.points));
+  const pcl::PCLPointCloud2 blob = detail::readPcdBody(path, layout);
   detail::blobToScan(blob, path, max_abs_coordinate, scan, point_time);
 }
 

@@ -27,15 +27,9 @@ constexpr std::uint64_t kMaxPointSize = 1 << 20;
 /// LZF encodes at most 264 bytes in a 3-byte back reference, so no valid stream
 /// expands more than 88-fold; an uncompressed size claimed beyond that is a lie.
 constexpr std::uint64_t kMaxLzfRatio = 100;
-constexpr std::uint64_t kMaxCompressedPadding = 64 * 1024;
-
-struct Field
-{
-  std::string name;
-  std::uint64_t size = 0;
-  char type = 0;
-  std::uint64_t count = 1;
-};
+/// PCL's writers stretch files to whole pages (binary_compressed, and binary from a
+/// PCLPointCloud2), leaving zeros after the data; no more than this is padding.
+constexpr std::uint64_t kMaxPadding = 64 * 1024;
 
 std::runtime_error
 broken(const std::string& path, const std::string& why)
@@ -141,6 +135,21 @@ checkAsciiBody(const std::string& body,
                      + std::to_string(points));
 }
 
+/// True when the `n` bytes from `offset` are at most kMaxPadding zeros: PCL's page
+/// padding, not points that POINTS leaves out.
+bool
+zeroPadding(std::ifstream& in, std::uint64_t offset, std::uint64_t n)
+{
+  if (n > kMaxPadding)
+    return false;
+  std::string tail(static_cast<std::size_t>(n), '\0');
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(offset));
+  in.read(tail.data(), static_cast<std::streamsize>(n));
+  return static_cast<std::uint64_t>(in.gcount()) == n
+         && tail.find_first_not_of('\0') == std::string::npos;
+}
+
 } // namespace
 
 PcdLayout
@@ -214,7 +223,7 @@ checkPcdFile(const std::string& path)
   const auto& names = keys["FIELDS"];
   if (names.empty() || names.size() > kMaxFields)
     throw broken(path, "FIELDS lists " + std::to_string(names.size()) + " fields");
-  std::vector<Field> fields(names.size());
+  std::vector<PcdField> fields(names.size());
   for (const char* k : {"SIZE", "TYPE", "COUNT"})
     if (keys.count(k) && keys[k].size() != names.size())
       throw broken(path,
@@ -222,7 +231,7 @@ checkPcdFile(const std::string& path)
                        + " entries for " + std::to_string(names.size()) + " FIELDS");
   std::uint64_t point_size = 0, values = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    Field& f = fields[i];
+    PcdField& f = fields[i];
     f.name = names[i];
     f.size = parseCount(keys["SIZE"][i], path, "SIZE of " + printable(f.name));
     const std::string& type = keys["TYPE"][i];
@@ -240,14 +249,16 @@ checkPcdFile(const std::string& path)
       throw broken(path,
                    "field '" + printable(f.name) + "' has COUNT "
                        + std::to_string(f.count));
+    f.offset = point_size;
     point_size += f.size * f.count;
     values += f.count;
   }
   if (point_size > kMaxPointSize)
     throw broken(path, "a point of " + std::to_string(point_size) + " bytes");
   for (const char* axis : {"x", "y", "z"}) {
-    const auto it = std::find_if(
-        fields.begin(), fields.end(), [&](const Field& f) { return f.name == axis; });
+    const auto it = std::find_if(fields.begin(), fields.end(), [&](const PcdField& f) {
+      return f.name == axis;
+    });
     if (it == fields.end())
       throw std::runtime_error(path + ": PCD has no field '" + axis + "'");
     if (it->type != 'F' || it->count != 1)
@@ -260,6 +271,8 @@ checkPcdFile(const std::string& path)
 
   PcdLayout out;
   out.point_size = point_size;
+  out.fields = fields;
+  out.data_offset = data_offset;
   const std::uint64_t width
       = parseCount(keys["WIDTH"].empty() ? "" : keys["WIDTH"][0], path, "WIDTH");
   const std::uint64_t height
@@ -268,6 +281,8 @@ checkPcdFile(const std::string& path)
                              : 1;
   out.points
       = parseCount(keys["POINTS"].empty() ? "" : keys["POINTS"][0], path, "POINTS");
+  out.width = width;
+  out.height = height;
   if (width > UINT32_MAX || height > UINT32_MAX || out.points != width * height)
     throw broken(path,
                  "POINTS " + std::to_string(out.points) + " is not WIDTH "
@@ -286,7 +301,7 @@ checkPcdFile(const std::string& path)
                        + " bytes of binary data, POINTS " + std::to_string(out.points)
                        + " x " + std::to_string(point_size) + " bytes per point needs "
                        + std::to_string(need));
-    if (body > need)
+    if (body > need && !zeroPadding(in, data_offset + need, body - need))
       throw broken(path,
                    std::to_string(body) + " bytes of binary data but POINTS "
                        + std::to_string(out.points) + " x " + std::to_string(point_size)
@@ -307,11 +322,12 @@ checkPcdFile(const std::string& path)
       uncompressed = (uncompressed << 8) | words[4 + k];
     }
     // PCL pads what it writes to whole pages; more than that is not padding.
-    if (compressed + 8 > body || body - compressed - 8 > kMaxCompressedPadding)
+    if (compressed + 8 > body || body - compressed - 8 > kMaxPadding)
       throw broken(path,
                    "binary_compressed data says " + std::to_string(compressed)
                        + " compressed bytes, the file holds "
                        + std::to_string(body - 8));
+    out.compressed = compressed;
     if (uncompressed != need)
       throw broken(path,
                    "binary_compressed data says " + std::to_string(uncompressed)

@@ -2,6 +2,7 @@
 #include <pcl_penalty_icp/io/rosbag_dataset.h>
 
 #include "ros_conversions.h"
+#include "ros_wire.h"
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -74,6 +75,39 @@ where(const std::string& bag, const std::string& topic, std::size_t k)
   return bag + " topic " + topic + " message " + std::to_string(k);
 }
 
+/// The message of m, deserialized only after its wire bytes were checked (ros_wire.h):
+/// a wrong MD5 sum or a lying length is an error naming `at`, not a null pointer or a
+/// 4 GB allocation.
+template <typename T>
+T
+readChecked(const rosbag::MessageInstance& m, const std::string& at)
+{
+  if (!m.isType<T>())
+    throw std::runtime_error(
+        at + ": a " + m.getDataType() + " with MD5 sum " + m.getMD5Sum() + ", not the "
+        + ros::message_traits::DataType<T>::value() + " definition this reader knows");
+  std::vector<std::uint8_t> bytes(m.size());
+  ros::serialization::OStream out(bytes.data(),
+                                  static_cast<std::uint32_t>(bytes.size()));
+  m.write(out);
+  return detail::deserializeChecked<T>(bytes.data(), bytes.size(), at);
+}
+
+/// Rethrows the error in flight from librosbag or roscpp (BagException and
+/// StreamOverrunException are ros::Exceptions) or a bad_alloc as a runtime_error
+/// naming the bag; the project's own errors name it already.
+[[noreturn]] void
+rethrowNamed(const std::string& bag)
+{
+  try {
+    throw;
+  } catch (const ros::Exception& e) {
+    throw std::runtime_error(bag + ": cannot read ROS bag: " + e.what());
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(bag + ": cannot read ROS bag: out of memory");
+  }
+}
+
 } // namespace
 
 RosbagDataset::Ptr
@@ -110,10 +144,11 @@ RosbagDataset::open(const std::string& bag_path, const RosbagOptions& options)
       ros::Time last;
       std::size_t ordinal = 0;
       for (const rosbag::MessageInstance& m : view) {
-        const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+        const auto msg = readChecked<sensor_msgs::PointCloud2>(
+            m, where(bag_path, t.points_topic, im.scans.size()));
         ordinal = (!im.scans.empty() && m.getTime() == last) ? ordinal + 1 : 0;
         last = m.getTime();
-        im.scans.push_back({detail::stampOf(msg->header, last.toSec()), last, ordinal});
+        im.scans.push_back({detail::stampOf(msg.header, last.toSec()), last, ordinal});
       }
       std::stable_sort(im.scans.begin(),
                        im.scans.end(),
@@ -130,23 +165,20 @@ RosbagDataset::open(const std::string& bag_path, const RosbagOptions& options)
       rosbag::View view(im.bag, rosbag::TopicQuery(t.gnss_topic));
       std::size_t k = 0;
       for (const rosbag::MessageInstance& m : view) {
-        const auto msg = m.instantiate<sensor_msgs::NavSatFix>();
-        ds->gnss_.push_back(
-            detail::navSatFixToFix(*msg,
-                                   detail::stampOf(msg->header, m.getTime().toSec()),
-                                   enu,
-                                   where(bag_path, t.gnss_topic, k++)));
+        const std::string at = where(bag_path, t.gnss_topic, k++);
+        const auto msg = readChecked<sensor_msgs::NavSatFix>(m, at);
+        ds->gnss_.push_back(detail::navSatFixToFix(
+            msg, detail::stampOf(msg.header, m.getTime().toSec()), enu, at));
       }
     }
     if (!t.imu_topic.empty()) {
       rosbag::View view(im.bag, rosbag::TopicQuery(t.imu_topic));
       std::size_t k = 0;
       for (const rosbag::MessageInstance& m : view) {
-        const auto msg = m.instantiate<sensor_msgs::Imu>();
-        if (auto s
-            = detail::imuToSample(*msg,
-                                  detail::stampOf(msg->header, m.getTime().toSec()),
-                                  where(bag_path, t.imu_topic, k++)))
+        const std::string at = where(bag_path, t.imu_topic, k++);
+        const auto msg = readChecked<sensor_msgs::Imu>(m, at);
+        if (auto s = detail::imuToSample(
+                msg, detail::stampOf(msg.header, m.getTime().toSec()), at))
           ds->imu_.push_back(*s);
       }
       if (ds->imu_.empty() && k > 0)
@@ -160,8 +192,10 @@ RosbagDataset::open(const std::string& bag_path, const RosbagOptions& options)
                           bag_path + " topic " + t.imu_topic);
     if (enu.hasOrigin())
       ds->info_.enu_origin_lat_lon_alt = enu.origin();
-  } catch (const rosbag::BagException& e) {
-    throw std::runtime_error(bag_path + ": cannot read ROS bag: " + e.what());
+  } catch (const ros::Exception&) {
+    rethrowNamed(bag_path);
+  } catch (const std::bad_alloc&) {
+    rethrowNamed(bag_path);
   }
 
   ds->fillInfo("ROS bag", bag_path);
@@ -182,9 +216,15 @@ RosbagDataset::loadScan(std::size_t i,
   for (const rosbag::MessageInstance& m : view) {
     if (k++ != ref.ordinal)
       continue;
-    const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
-    detail::pointCloud2ToScan(
-        *msg, where(im.path, topics_.points_topic, i), scan, point_time);
+    const std::string at = where(im.path, topics_.points_topic, i);
+    try {
+      detail::pointCloud2ToScan(
+          readChecked<sensor_msgs::PointCloud2>(m, at), at, scan, point_time);
+    } catch (const ros::Exception&) {
+      rethrowNamed(im.path);
+    } catch (const std::bad_alloc&) {
+      rethrowNamed(im.path);
+    }
     return;
   }
   throw std::runtime_error(im.path + ": scan " + std::to_string(i)

@@ -35,6 +35,9 @@ if(PPI_HAS_ROSBAG)
   target_include_directories(fuzz_ros_conversions SYSTEM PRIVATE
     ${PPI_ROSBAG_INCLUDE_DIRS})
   target_link_libraries(fuzz_ros_conversions PRIVATE ${PPI_ROSBAG_LIBRARIES})
+  ppi_add_fuzz(ros_wire LIBS pcl_penalty_icp::io)
+  target_include_directories(fuzz_ros_wire SYSTEM PRIVATE ${PPI_ROSBAG_INCLUDE_DIRS})
+  target_link_libraries(fuzz_ros_wire PRIVATE ${PPI_ROSBAG_LIBRARIES})
 endif()
 
 set(targets "")

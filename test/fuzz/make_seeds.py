@@ -98,6 +98,44 @@ seed("ros_conversions", "xyzit_2x2.bin",
            b"".join(struct.pack("<4fI", *p[:4], 1000 * i) for i, p in enumerate(pts[:4]))))
 seed("ros_conversions", "wrap32.bin", cloud(65536, 1, 65536, 0, xyz, b""))
 
+# sensor_msgs in ROS 1 wire format, after a selector byte (0 PointCloud2, 1 NavSatFix,
+# 2 Imu), as fuzz_ros_wire reads them.
+def ros_string(v):
+    return struct.pack("<I", len(v)) + v.encode()
+
+
+def ros_header(frame):
+    return struct.pack("<3I", 7, 100, 5000) + ros_string(frame)
+
+
+def wire_cloud(width, height, step, fields, data):
+    b = ros_header("velodyne") + struct.pack("<2I", height, width)
+    b += struct.pack("<I", len(fields))
+    for name, offset, datatype in fields:
+        b += ros_string(name) + struct.pack("<IBI", offset, datatype, 1)
+    b += struct.pack("<BII", 0, step, step * width)
+    return b"\x00" + b + struct.pack("<I", len(data)) + data + b"\x01"
+
+
+wire_xyz = [("x", 0, 7), ("y", 4, 7), ("z", 8, 7)]
+seed("ros_wire", "cloud_xyz_4pts.bin",
+     wire_cloud(4, 1, 12, wire_xyz, b"".join(struct.pack("<3f", *p[:3]) for p in pts[:4])))
+seed("ros_wire", "cloud_xyzit_2x2.bin",
+     wire_cloud(2, 2, 20, wire_xyz + [("intensity", 12, 7), ("t", 16, 6)],
+                b"".join(struct.pack("<4fI", *p[:4], 1000 * i) for i, p in enumerate(pts[:4]))))
+seed("ros_wire", "navsatfix.bin",
+     b"\x01" + ros_header("gps") + struct.pack("<bH", 2, 1)
+     + struct.pack("<3d", 48.0001, 11.0002, 512.0)
+     + struct.pack("<9d", 0.0004, 0, 0, 0, 0.0004, 0, 0, 0, 0.0016) + b"\x02")
+seed("ros_wire", "imu.bin",
+     b"\x02" + ros_header("imu") + struct.pack("<4d", 0.0, 0.0, 0.38268343, 0.92387953)
+     + struct.pack("<9d", *([1e-5, 0, 0, 0, 1e-5, 0, 0, 0, 1e-4]))
+     + struct.pack("<3d", 0, 0, 0.1) + struct.pack("<9d", *([0] * 9))
+     + struct.pack("<3d", 0, 0, 9.81) + struct.pack("<9d", *([0] * 9)))
+# A lying data length (4 GB) after a valid layout: refused before any allocation.
+seed("ros_wire", "cloud_lying_length.bin",
+     wire_cloud(4, 1, 12, wire_xyz, b"")[:-5] + struct.pack("<I", 0xFFFFFFF0) + b"\x01")
+
 # Mapper configuration.
 seed("mapper_config", "keys.yaml",
      "mode: penalty\ncost_mode: plane\nmin_range: 1.0\nmax_range: 80\nvoxel_leaf: 0.2\n"

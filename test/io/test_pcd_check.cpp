@@ -85,6 +85,17 @@ TEST_F(PcdCheck, BinarySizeMustMatchPoints)
   const auto lie = file("l.pcd", header(5, "binary") + bytesOf(xyz));
   EXPECT_NE(loadError(lie).find("POINTS does not describe the data"),
             std::string::npos);
+  // Zeros after the data are the page padding of PCL's PCLPointCloud2 binary writer.
+  const auto padded
+      = file("p.pcd", header(10, "binary") + bytesOf(xyz) + std::string(4000, '\0'));
+  pcl::PointCloud<pcl::PointXYZI> s;
+  std::vector<float> t;
+  loadScanPcd(padded, s, t);
+  EXPECT_EQ(s.size(), 10u);
+  const auto zeros_lie
+      = file("z.pcd", header(5, "binary") + bytesOf(xyz) + std::string(70000, '\0'));
+  EXPECT_NE(loadError(zeros_lie).find("POINTS does not describe the data"),
+            std::string::npos);
 }
 
 TEST_F(PcdCheck, CompressedBombIsRefusedBeforeAllocating)
@@ -158,8 +169,7 @@ TEST_F(PcdCheck, Float64AndIntegerFieldsAreConverted)
 TEST_F(PcdCheck, AbsurdCoordinatesAreRefusedNaNKept)
 {
   const auto huge = file("h.pcd", header(1, "ascii") + "1e30 0 0\n");
-  EXPECT_NE(loadError(huge).find(huge + ": point 0 has x = 1.0000000150474662e+30"),
-            std::string::npos)
+  EXPECT_NE(loadError(huge).find(huge + ": point 0 has x = 1e+30"), std::string::npos)
       << loadError(huge);
   // A map in UTM coordinates is a valid cloud, not a valid scan.
   const auto utm = file("m.pcd", header(1, "ascii") + "500000 5000000 300\n");

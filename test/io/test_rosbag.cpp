@@ -227,3 +227,70 @@ TEST(Rosbag, BadBags)
   EXPECT_NE(e.find(txt + ": cannot open ROS bag"), std::string::npos) << e;
   fs::remove_all(dir);
 }
+
+namespace {
+
+std::string
+readAll(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// A bag with one /points message whose 40 data bytes are all 0xAB.
+std::string
+markedBag(const fs::path& dir)
+{
+  const std::string path = (dir / "m.bag").string();
+  sensor_msgs::PointCloud2 m = makeCloud(0);
+  m.width = 2;
+  m.row_step = 40;
+  m.data.assign(40, 0xAB);
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  bag.write("/points", ros::Time(kT0), m);
+  bag.close();
+  return path;
+}
+
+} // namespace
+
+TEST(Rosbag, LyingLengthInsideAMessageIsRefusedBeforeAllocating)
+{
+  const fs::path dir = freshDir("lying");
+  const std::string path = markedBag(dir);
+  std::string bytes = readAll(path);
+  const std::string marked = std::string("\x28\0\0\0", 4) + std::string(40, '\xAB');
+  const auto at = bytes.find(marked);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, 4, std::string("\xF0\xFF\xFF\x7F", 4)); // 2 GB of data, it says
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string e = errorOf([&] { RosbagDataset::open(path); });
+  EXPECT_NE(e.find(path
+                   + " topic /points message 0: sensor_msgs/PointCloud2: data needs "
+                     "2147483632 bytes"),
+            std::string::npos)
+      << e;
+  fs::remove_all(dir);
+}
+
+TEST(Rosbag, UnknownMessageDefinitionIsRefusedNotDereferenced)
+{
+  const fs::path dir = freshDir("md5");
+  const std::string path = markedBag(dir);
+  std::string bytes = readAll(path);
+  const std::string md5
+      = ros::message_traits::MD5Sum<sensor_msgs::PointCloud2>::value();
+  std::size_t n = 0;
+  for (auto at = bytes.find(md5); at != std::string::npos;
+       at = bytes.find(md5, at), ++n)
+    bytes.replace(at, md5.size(), std::string(md5.size(), 'f'));
+  ASSERT_GT(n, 0u);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string e = errorOf([&] { RosbagDataset::open(path); });
+  EXPECT_NE(e.find(path
+                   + " topic /points message 0: a sensor_msgs/PointCloud2 with MD5 "
+                     "sum ffff"),
+            std::string::npos)
+      << e;
+  fs::remove_all(dir);
+}

@@ -34,11 +34,14 @@ constexpr double kMaxCloudCoordinate = 1e7;
 /** \brief Reads a PCD file (ascii, binary or binary_compressed) after checking it: the
  * header must be consistent (SIZE/TYPE/COUNT per field, POINTS = WIDTH * HEIGHT,
  * x y z float32 or float64, converted), and the body must hold exactly what the
- * header says (file size for binary, the compressed sizes for binary_compressed,
- * checked before anything is allocated, lines and values for ascii). Fields of any
+ * header says (file size for binary, less PCL's zero page padding, the compressed
+ * sizes for binary_compressed, checked before anything is allocated, lines and
+ * values for ascii). Fields of any
  * numeric type are converted. intensity is read when present (0 otherwise) and `t`
  * fills `point_time` (left empty without it). NaN coordinates are kept (PCL's invalid
- * point); infinite ones or ones beyond `max_abs_coordinate` are refused.
+ * point); infinite ones or ones beyond `max_abs_coordinate` are refused. The body is
+ * read from the checked header here, not handed to pcl::PCDReader, whose own header
+ * parser crashed on files these checks accept.
  * Throws std::runtime_error naming `path`: "<path>: broken PCD file: <reason>", or
  * "<path>: PCD has no field 'x'". */
 void loadPcdChecked(const std::string& path,
