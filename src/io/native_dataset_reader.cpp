@@ -147,6 +147,9 @@ NativeDataset::open(const std::string& dir_str)
       const auto v = readVector(m["enu_origin"], 3, "enu_origin");
       ds->info_.enu_origin_lat_lon_alt = Eigen::Vector3d(v[0], v[1], v[2]);
     }
+    if (m["imu_heading"])
+      ds->info_.imu_heading
+          = parseHeadingReference(m["imu_heading"].as<std::string>(), "imu_heading");
     if (m["sensor"]) {
       if (!m["sensor"].IsMap())
         throw std::runtime_error("'sensor' is not a map");
@@ -156,6 +159,8 @@ NativeDataset::open(const std::string& dir_str)
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(manifest + ": " + e.what());
   } catch (const std::runtime_error& e) {
+    throw std::runtime_error(manifest + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
     throw std::runtime_error(manifest + ": " + e.what());
   }
 

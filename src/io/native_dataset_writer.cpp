@@ -163,6 +163,8 @@ NativeDatasetWriter::finish(const NativeDatasetContent& content)
       = vectorNode(content.extrinsics.gnss_lever_arm_scan.data(), 3);
   if (content.enu_origin_lat_lon_alt)
     m["enu_origin"] = vectorNode(content.enu_origin_lat_lon_alt->data(), 3);
+  if (content.imu_heading)
+    m["imu_heading"] = toString(*content.imu_heading);
   m["sensor"] = YAML::Node(YAML::NodeType::Map);
   for (const auto& [k, v] : content.sensor)
     m["sensor"][k] = v;

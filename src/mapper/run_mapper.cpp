@@ -19,6 +19,11 @@ headingFromStreams(const io::Dataset& dataset,
                    Mapper& mapper,
                    std::ostream& log)
 {
+  if (dataset.info().imu_heading == io::HeadingReference::True) {
+    mapper.setHeadingOffset(0.0);
+    log << "heading offset: 0 (the dataset's IMU gives true heading)\n";
+    return;
+  }
   if (dataset.gnss().empty() || dataset.imu().empty())
     return;
   const auto delta = estimateHeadingOffset(dataset.gnss(), dataset.imu(), config);

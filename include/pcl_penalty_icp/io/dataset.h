@@ -5,6 +5,7 @@
 #pragma once
 
 #include <pcl_penalty_icp/io/frame.h>
+#include <pcl_penalty_icp/io/heading_reference.h>
 
 #include <pcl/memory.h>
 
@@ -27,6 +28,8 @@ struct DatasetInfo
   Extrinsics extrinsics;
   /// Geodetic origin of the map (ENU) frame when known (lat, lon in deg, alt in m).
   std::optional<Eigen::Vector3d> enu_origin_lat_lon_alt;
+  /// What the IMU yaw is measured against (a native manifest's `imu_heading`).
+  HeadingReference imu_heading = HeadingReference::Magnetic;
 
   /** \brief One human-readable line per fact. */
   std::string summary() const;

@@ -6,7 +6,9 @@
  * Layout of a dataset folder DIR (all text files UTF-8, '#' starts a comment line):
  *  - DIR/manifest.yaml   format name + version, dataset name, preset, seed, counts,
  *                        extrinsics (T_scan_imu as 4x4 row-major, gnss_lever_arm_scan),
- *                        optional enu_origin [lat, lon, alt], free-form `sensor` map.
+ *                        optional enu_origin [lat, lon, alt], optional imu_heading
+ *                        (`magnetic`, the default when absent, or `true`), free-form
+ *                        `sensor` map.
  *  - DIR/scans.csv       `index,stamp,file` one row per scan (file relative to DIR).
  *  - DIR/scans/NNNNNN.pcd binary PCD, fields x y z intensity [t] (t: s from stamp).
  *  - DIR/gnss.csv        `stamp,e,n,u,c_ee,c_en,c_eu,c_nn,c_nu,c_uu,status`
@@ -21,6 +23,7 @@
 #pragma once
 
 #include <pcl_penalty_icp/io/frame.h>
+#include <pcl_penalty_icp/io/heading_reference.h>
 #include <pcl_penalty_icp/io/trajectory_io.h> // StampedPose
 
 #include <cstdint>
@@ -59,6 +62,8 @@ struct NativeDatasetContent
   std::uint64_t seed = 0;
   Extrinsics extrinsics;
   std::optional<Eigen::Vector3d> enu_origin_lat_lon_alt;
+  /// Written as `imu_heading` when set; readers take an absent key as Magnetic.
+  std::optional<HeadingReference> imu_heading;
   std::map<std::string, std::string> sensor; ///< free-form key/value sensor notes
   std::vector<GnssFix> gnss;
   std::vector<ImuSample> imu;
