@@ -40,6 +40,15 @@ GnssConfig::validate() const
     bad("dropout rate must be >= 0 and durations 0 <= min <= max");
   if (!(optimistic_factor >= 1.0))
     bad("optimistic_factor must be >= 1");
+  if (grade) {
+    if (grade->status == io::GnssStatus::NoFix)
+      bad("a grade's status must be Fixed, Float or Single");
+    if (!(grade->sigma_h_m >= 0.0 && grade->sigma_v_m >= 0.0
+          && std::isfinite(grade->sigma_h_m) && std::isfinite(grade->sigma_v_m)))
+      bad("a grade's sigmas must be finite and >= 0");
+    if (!(grade->tau_s > 0.0 && std::isfinite(grade->tau_s)))
+      bad("a grade's tau_s must be finite and > 0");
+  }
 }
 
 GnssModel::GnssModel(const GnssConfig& config, std::uint64_t seed)
@@ -72,7 +81,8 @@ GnssModel::simulate(
   for (long k = 0; k < n; ++k) {
     const double t = t0 + k * dt;
     const Eigen::Vector3d truth = antenna_at(t);
-    const double occ_now = std::clamp(occlusion_at(truth), 0.0, 1.0);
+    // A grade receiver sees no sky: its outliers and dropouts come at full rate.
+    const double occ_now = c.grade ? 1.0 : std::clamp(occlusion_at(truth), 0.0, 1.0);
     const double alpha
         = c.smoothing_s > 0.0 ? 1.0 - std::exp(-dt / c.smoothing_s) : 1.0;
     occ_smooth
@@ -83,7 +93,11 @@ GnssModel::simulate(
     // Status and applied sigmas.
     io::GnssStatus status;
     double sh, sv;
-    if (occ < c.occlusion_fixed && clear_time >= c.refix_time_s) {
+    if (c.grade) {
+      status = c.grade->status;
+      sh = c.grade->sigma_h_m;
+      sv = c.grade->sigma_v_m;
+    } else if (occ < c.occlusion_fixed && clear_time >= c.refix_time_s) {
       status = io::GnssStatus::Fixed;
       sh = c.fixed_sigma_h_m;
       sv = c.fixed_sigma_v_m;
@@ -108,14 +122,18 @@ GnssModel::simulate(
     const double ca = std::cos(ellipse_angle), sa = std::sin(ellipse_angle);
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     R.topLeftCorner<2, 2>() << ca, -sa, sa, ca;
-    const Eigen::Vector3d sig(sh * std::sqrt(aspect), sh / std::sqrt(aspect), sv);
+    const double asp = c.grade ? 1.0 : aspect; // a grade's sigma is per axis
+    const Eigen::Vector3d sig(sh * std::sqrt(asp), sh / std::sqrt(asp), sv);
     const Eigen::Matrix3d L = R * sig.asDiagonal();
     Eigen::Matrix3d applied = L * L.transpose();
     applied = (0.5 * (applied + applied.transpose())).eval(); // exactly symmetric
 
     // Unit Gauss-Markov state, advanced every epoch (also in dropouts).
-    const double tau = status == io::GnssStatus::Fixed ? c.correlation_fixed_s
-                                                       : c.correlation_degraded_s;
+    const double tau = c.grade                           ? c.grade->tau_s
+                       : status == io::GnssStatus::Fixed ? c.correlation_fixed_s
+                                                         : c.correlation_degraded_s;
+    // A grade receiver has outliers and dropouts whatever its status.
+    const bool degraded = c.grade || status != io::GnssStatus::Fixed;
     const double a = std::exp(-dt / tau);
     const double b = std::sqrt(1.0 - a * a);
     z = a * z + b * rng.normal3();
@@ -127,8 +145,7 @@ GnssModel::simulate(
     const double drop_len = rng.uniform(c.dropout_min_s, c.dropout_max_s);
     const bool drop_silent = rng.bernoulli(0.5);
 
-    if (t >= dropout_until && status != io::GnssStatus::Fixed
-        && u_drop < c.dropout_rate_hz * occ * dt) {
+    if (t >= dropout_until && degraded && u_drop < c.dropout_rate_hz * occ * dt) {
       dropout_until = t + drop_len;
       dropout_silent = drop_silent;
     }
@@ -147,7 +164,7 @@ GnssModel::simulate(
       continue;
     }
     Eigen::Vector3d error = L * z;
-    if (status != io::GnssStatus::Fixed && u_outlier < c.outlier_probability * occ) {
+    if (degraded && u_outlier < c.outlier_probability * occ) {
       s.outlier = true;
       error += outlier_size
                * Eigen::Vector3d(std::cos(outlier_dir), std::sin(outlier_dir), 0.3);
@@ -158,6 +175,10 @@ GnssModel::simulate(
     const double shrink
         = c.optimistic ? 1.0 / (c.optimistic_factor * c.optimistic_factor) : 1.0;
     s.fix.covariance = applied * shrink;
+    if (c.grade)
+      for (int k = 0; k < 3; ++k)
+        s.fix.covariance(k, k)
+            = std::max(s.fix.covariance(k, k), kMinReportedSigma * kMinReportedSigma);
     last_position = s.fix.position_enu;
     out.push_back(s);
   }

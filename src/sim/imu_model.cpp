@@ -24,6 +24,21 @@ ImuConfig::validate() const
     bad("yaw_offset_deg must lie in [-180, 180]");
   if (!(reported_yaw_sigma_deg > 0.0))
     bad("reported_yaw_sigma_deg must be > 0");
+  if (heading == io::HeadingReference::True && yaw_offset_deg != 0.0)
+    bad("a true-heading IMU (INS) has no yaw_offset_deg");
+}
+
+ImuConfig
+ImuConfig::ins()
+{
+  ImuConfig c;
+  c.roll_pitch_sigma_deg = 0.03;
+  c.yaw_sigma_deg = 0.1;
+  c.yaw_offset_deg = 0.0;
+  c.yaw_wander_deg = 0.1;
+  c.reported_yaw_sigma_deg = 0.1;
+  c.heading = io::HeadingReference::True;
+  return c;
 }
 
 ImuModel::ImuModel(const ImuConfig& config, std::uint64_t seed)

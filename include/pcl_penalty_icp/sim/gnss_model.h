@@ -9,6 +9,12 @@
  * e_k ~ N(0, Sigma_k) and the NEES e^T Sigma^-1 e averages 3 (outliers excluded). The
  * reported covariance equals Sigma_k, or Sigma_k / optimistic_factor^2 when
  * `optimistic` (as real receivers report).
+ *
+ * With a GnssGrade set (GnssConfig::grade) the receiver is of one fixed grade whatever
+ * the sky, as for the streams generated from a recorded trajectory
+ * (trajectory_streams.h): every epoch has the grade's status, sigmas and correlation
+ * time, a circular horizontal error, and outliers and dropouts at their
+ * full-occlusion rates (both off unless asked for).
  */
 #pragma once
 
@@ -16,10 +22,25 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace pcl_penalty_icp {
 namespace sim {
+
+/** \brief A receiver of one fixed grade: status, applied sigmas (per horizontal axis
+ * and vertical) and the correlation time of its first-order Gauss-Markov error. */
+struct GnssGrade
+{
+  io::GnssStatus status = io::GnssStatus::Fixed;
+  double sigma_h_m = 0.02; ///< per horizontal axis (east, north)
+  double sigma_v_m = 0.04; ///< up
+  double tau_s = 30.0;     ///< correlation time of the error
+};
+
+/// Smallest sigma a GnssGrade receiver reports (m): none reports a zero covariance,
+/// even when the applied error is zero (a zero-error grade).
+constexpr double kMinReportedSigma = 1e-3;
 
 struct GnssConfig
 {
@@ -46,6 +67,9 @@ struct GnssConfig
   double dropout_max_s = 4.0;
   bool optimistic = false;        ///< report a covariance smaller than the applied one
   double optimistic_factor = 2.5; ///< reported sigma = applied sigma / factor
+  /// Unset: status and sigmas follow the sky occlusion (the simulator). Set: a
+  /// receiver of this grade whatever the sky (sigmas may be 0: no error).
+  std::optional<GnssGrade> grade;
 
   void validate() const;
 };
@@ -66,8 +90,9 @@ public:
   GnssModel(const GnssConfig& config, std::uint64_t seed);
 
   /** \brief Epochs from t0 to t1 at rate_hz; `antenna_at(t)` is the true antenna
-   * position (ENU), `occlusion_at(p)` the sky occlusion (0..1) at p. Dropout episodes
-   * give either no records or NoFix records. */
+   * position (ENU), `occlusion_at(p)` the sky occlusion (0..1) at p (not called, and
+   * may be empty, with a grade). Dropout episodes give either no records or NoFix
+   * records. */
   std::vector<GnssSample>
   simulate(double t0,
            double t1,

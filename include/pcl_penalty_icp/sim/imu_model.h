@@ -7,10 +7,14 @@
  * R_world_imu = Rz(yaw + offset + wander(t) + n_y) Ry(pitch + n_p) Rx(roll + n_r),
  * i.e. R_world_imu ~ Rz(offset) R_map_imu: the "world" frame of the IMU is the map
  * frame turned by the magnetometer offset about the vertical.
+ *
+ * The same model is an INS (true heading) with `heading = io::HeadingReference::True`
+ * (ImuConfig::ins()): no offset, the yaw error is the slow wander plus white noise.
  */
 #pragma once
 
 #include <pcl_penalty_icp/io/frame.h>
+#include <pcl_penalty_icp/io/heading_reference.h>
 
 #include <cstdint>
 #include <functional>
@@ -28,6 +32,12 @@ struct ImuConfig
   double yaw_wander_deg = 1.5;         ///< peak slow wander around the offset
   double yaw_wander_period_s = 240.0;  ///< typical wander period
   double reported_yaw_sigma_deg = 2.0; ///< sd_yaw written in the records
+  /// Magnetic: an AHRS (the defaults above). True: an INS, yaw_offset_deg must be 0.
+  io::HeadingReference heading = io::HeadingReference::Magnetic;
+
+  /** \brief An INS of the OXTS RT3003 class (true heading): roll/pitch 0.03 deg,
+   * heading 0.1 deg, a 0.1 deg wander, no offset. */
+  static ImuConfig ins();
 
   void validate() const;
 };
