@@ -22,3 +22,11 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim AND TARGET CLI11
   target_compile_options(penalty_mapper PRIVATE ${PPI_WARNINGS})
   install(TARGETS penalty_mapper RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# streams_from_trajectory: real scans + ground truth -> dataset with generated GNSS/IMU.
+if(TARGET pcl_penalty_icp_sim AND TARGET CLI11::CLI11)
+  add_executable(streams_from_trajectory streams_from_trajectory.cpp)
+  target_link_libraries(streams_from_trajectory PRIVATE pcl_penalty_icp::sim CLI11::CLI11)
+  target_compile_options(streams_from_trajectory PRIVATE ${PPI_WARNINGS})
+  install(TARGETS streams_from_trajectory RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -23,6 +23,9 @@ add_library(pcl_penalty_icp_sim
   presets.cpp
   simulation.cpp
   simulate_dataset.cpp
+  trajectory_streams.cpp
+  real_sequence.cpp
+  streams_dataset.cpp
 )
 add_library(pcl_penalty_icp::sim ALIAS pcl_penalty_icp_sim)
 target_include_directories(pcl_penalty_icp_sim PUBLIC
