@@ -65,3 +65,15 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
   target_link_libraries(bench_mapper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::sim)
   target_compile_options(bench_mapper PRIVATE ${PPI_WARNINGS})
 endif()
+
+# bench_real: the mapper on the shared real sequences (streams generated from the
+# nuScenes ground truth, KITTI-360 crispness).
+find_package(CLI11 CONFIG QUIET)
+if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_eval AND TARGET pcl_penalty_icp_sim
+   AND TARGET CLI11::CLI11)
+  add_executable(bench_real bench_real.cpp stacked_scans.cpp)
+  target_link_libraries(bench_real PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::eval
+    pcl_penalty_icp::sim CLI11::CLI11)
+  target_compile_options(bench_real PRIVATE ${PPI_WARNINGS})
+  target_compile_definitions(bench_real PRIVATE PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}")
+endif()

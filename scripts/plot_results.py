@@ -6,6 +6,8 @@ Reads only files the benchmarks write:
                 <preset>/groundtruth.tum, <preset>/<mode>/{trajectory.tum,errors.csv,scans.csv}
   --basin CSV   bench_basin's CSV: dataset,method,translation_m,rotation_deg,trials,
                 successes,success_rate (one row per grid cell)
+  --real DIR    bench_real's --out folder: bench_real.md, real_<sequence>/groundtruth.tum,
+                real_<sequence>/<grade>_<mode>/{trajectory.tum,errors.csv}
 and writes into --out (default: <paper>/plots):
   trajectories_<preset>.png  top view of the configurations over ground truth, height,
                              position error and pitch error over the travelled distance
@@ -14,6 +16,8 @@ and writes into --out (default: <paper>/plots):
   timing_<preset>.png        time per scan and cut-map size over the run, with r_max
                              (penalty) and without it (penalty-nocut), when present
   basin_<dataset>.png        robustness basin: success rate per method over the grid
+  real_<seq>_<grade>.png     bench_real: top view of the modes over ground truth and the
+                             position error over the travelled distance, per grade
   report.md                  the bench_paper table and links to the images
 
 Debian: apt-get install -y python3-matplotlib; run with /usr/bin/python3.
@@ -309,6 +313,50 @@ def plot_basin(basin_csv, out_dir):
     return paths
 
 
+def plot_real(real_dir, out_dir):
+    """One figure per sequence with ground truth and grade: top view, error over distance."""
+    images = []
+    for seq in sorted(os.listdir(real_dir)):
+        seq_dir = os.path.join(real_dir, seq)
+        gt_path = os.path.join(seq_dir, "groundtruth.tum")
+        if not seq.startswith("real_") or not os.path.exists(gt_path):
+            continue
+        _, gx, gy, _ = read_tum(gt_path)
+        runs = sorted(d for d in os.listdir(seq_dir)
+                      if os.path.exists(os.path.join(seq_dir, d, "trajectory.tum")))
+        grades = list(dict.fromkeys(r.split("_", 1)[0] for r in runs))
+        for grade in grades:
+            fig, (top, err) = plt.subplots(1, 2, figsize=(13, 5.5))
+            top.plot(gx, gy, color=COLOURS["ground truth"], lw=2, label="ground truth")
+            for run in runs:
+                g, mode = run.split("_", 1)
+                if g != grade:
+                    continue
+                _, x, y, _ = read_tum(os.path.join(seq_dir, run, "trajectory.tum"))
+                top.plot(x, y, color=COLOURS.get(mode), lw=1.2, label=mode)
+                errors = os.path.join(seq_dir, run, "errors.csv")
+                if os.path.exists(errors):
+                    rows = read_csv(errors)
+                    err.plot(column(rows, "distance"), column(rows, "position_error"),
+                             color=COLOURS.get(mode), label=mode)
+            top.set_aspect("equal", adjustable="datalim")
+            top.set_xlabel("x (m)")
+            top.set_ylabel("y (m)")
+            top.set_title(f"{seq[5:]}, {grade}: top view")
+            top.legend(fontsize=8)
+            err.set_xlabel("distance along the ground truth (m)")
+            err.set_ylabel("position error (m)")
+            err.set_title("position error over distance")
+            err.grid(alpha=0.3)
+            err.legend(fontsize=8)
+            fig.tight_layout()
+            path = os.path.join(out_dir, f"{seq}_{grade}.png")
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+            images.append(path)
+    return images
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--paper", nargs="+", default=[],
@@ -317,12 +365,19 @@ def main():
                     help="simulated dataset folder(s) (bench_paper --data), for the open "
                          "straight; default <paper>/datasets")
     ap.add_argument("--basin", help="bench_basin CSV")
+    ap.add_argument("--real", help="bench_real output folder")
     ap.add_argument("--out", help="folder for the PNGs and report.md")
     args = ap.parse_args()
-    if not args.paper and not args.basin:
-        ap.error("give --paper and/or --basin")
-    out_dir = args.out or os.path.join(
-        args.paper[0] if args.paper else os.path.dirname(args.basin), "plots")
+    if not args.paper and not args.basin and not args.real:
+        ap.error("give --paper, --basin and/or --real")
+    if args.out:
+        out_dir = args.out
+    elif args.paper:
+        out_dir = os.path.join(args.paper[0], "plots")
+    elif args.basin:
+        out_dir = os.path.join(os.path.dirname(args.basin), "plots")
+    else:  # a real_* name: bench_real's OutputFolder keeps it on the next run
+        out_dir = os.path.join(args.real, "real_plots")
     os.makedirs(out_dir, exist_ok=True)
 
     sections = []
@@ -359,10 +414,20 @@ def main():
             "below the thresholds stated in the CSV's source run.\n\n" + "\n\n".join(
                 f"![{os.path.basename(p)}]({os.path.relpath(p, out_dir)})" for p in imgs))
 
+    if args.real:
+        table = os.path.join(args.real, "bench_real.md")
+        body = ""
+        if os.path.exists(table):
+            with open(table) as f:
+                body = f.read().split("\n", 2)[-1].strip()
+        imgs = plot_real(args.real, out_dir)
+        sections.append("## Real sequences (bench_real)\n\n" + body + "\n\n" + "\n\n".join(
+            f"![{os.path.basename(p)}]({os.path.relpath(p, out_dir)})" for p in imgs))
+
     report = os.path.join(out_dir, "report.md")
     with open(report, "w") as f:
         f.write("# pcl_penalty_icp: evaluation report\n\n"
-                "Generated by scripts/plot_results.py from bench_paper / bench_basin "
+                "Generated by scripts/plot_results.py from bench_paper / bench_basin / bench_real "
                 "outputs.\n\n" + "\n\n".join(sections) + "\n")
     print(f"wrote {report}")
     return 0

@@ -68,7 +68,7 @@ bool
 OutputFolder::isOutputName(const std::string& name)
 {
   static const std::regex outputs(
-      R"(^(map\.pcd|trajectory\.tum|scans\.csv|summary\.txt|sim_[A-Za-z0-9_-]+)$)");
+      R"(^(map\.pcd|trajectory\.tum|scans\.csv|summary\.txt|sim_[A-Za-z0-9_-]+|bench_real\.(csv|md)|real_[A-Za-z0-9_-]+)$)");
   return std::regex_match(name, outputs) || std::regex_match(name, atomicTmpName());
 }
 

@@ -51,7 +51,8 @@ public:
   void commit();
 
   /** \brief True for the names a run writes into its folder (map.pcd,
-   * trajectory.tum, scans.csv, summary.txt, a simulated sim_* dataset) and the
+   * trajectory.tum, scans.csv, summary.txt, a simulated sim_* dataset, bench_real's
+   * bench_real.csv|md and real_* folders) and the
    * temporary files of their atomic writes. */
   static bool isOutputName(const std::string& name);
 
