@@ -12,3 +12,15 @@ if(TARGET bench_paper)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_paper.cmake)
   set_tests_properties(bench_paper_mini PROPERTIES TIMEOUT 600)
 endif()
+
+# bench_real on a subset of the shared real data (~5 s); not added without the data.
+if(TARGET bench_real AND EXISTS ${PPI_SHARED_DATA_DIR}/nuscenes_keyframes
+   AND EXISTS ${PPI_SHARED_DATA_DIR}/kitti360_0000_3000-3029)
+  add_test(NAME bench_real_subset
+    COMMAND ${CMAKE_COMMAND}
+      -DBENCH=$<TARGET_FILE:bench_real>
+      -DDATA=${PPI_SHARED_DATA_DIR}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_real_subset
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_real.cmake)
+  set_tests_properties(bench_real_subset PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,46 @@
+# Runs bench_real on a subset (first 6 scans, rtk, baseline + penalty) and checks its CSV:
+# a header, the ground-truth row, one row per mode and the KITTI-360 row, each with
+# every column, finite trajectory figures on nuScenes and a finite plane sigma.
+# Called by the bench_real_subset test.
+file(REMOVE_RECURSE ${OUT})
+execute_process(
+  COMMAND ${BENCH} --data ${DATA} --grades rtk --modes baseline,penalty --max-scans 6
+          --samples 2000 --out ${OUT}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "bench_real failed (${rc}): ${err}")
+endif()
+set(csv ${OUT}/bench_real.csv)
+if(NOT EXISTS ${csv})
+  message(FATAL_ERROR "no ${csv}")
+endif()
+file(STRINGS ${csv} lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 5)
+  message(FATAL_ERROR "${csv}: ${n} lines, expected 5 (header, ground truth, baseline, "
+                      "penalty, kitti360)")
+endif()
+list(GET lines 0 header)
+string(REPLACE "," ";" header_fields "${header}")
+list(LENGTH header_fields n_cols)
+list(FIND header_fields ate_m ate_col)
+list(FIND header_fields plane_sigma_m sigma_col)
+list(REMOVE_AT lines 0)
+foreach(line IN LISTS lines)
+  string(REPLACE "," ";" f "${line}")
+  list(LENGTH f nf)
+  if(NOT nf EQUAL n_cols)
+    message(FATAL_ERROR "'${line}': ${nf} columns, header has ${n_cols}")
+  endif()
+  list(GET f 0 seq)
+  list(GET f ${ate_col} ate)
+  list(GET f ${sigma_col} sigma)
+  if(NOT sigma MATCHES "^[0-9.e+-]+$")
+    message(FATAL_ERROR "'${line}': plane sigma '${sigma}' is not a number")
+  endif()
+  if(seq STREQUAL "nuscenes" AND NOT ate MATCHES "^[0-9.e+-]+$")
+    message(FATAL_ERROR "'${line}': ATE '${ate}' is not a number")
+  endif()
+endforeach()
+message(STATUS "bench_real_subset: ${n} lines, ${n_cols} columns each")
