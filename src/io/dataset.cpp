@@ -1,6 +1,7 @@
 #include <pcl_penalty_icp/io/dataset.h>
 #include <pcl_penalty_icp/io/frame_sync.h>
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,6 +23,37 @@ DatasetInfo::summary() const
   return s.str();
 }
 
+SweepTiming::Stamp
+parseSweepStamp(const std::string& name)
+{
+  if (name == "none")
+    return SweepTiming::Stamp::None;
+  if (name == "start")
+    return SweepTiming::Stamp::Start;
+  if (name == "middle")
+    return SweepTiming::Stamp::Middle;
+  if (name == "end")
+    return SweepTiming::Stamp::End;
+  throw std::invalid_argument("unknown sweep stamp reference '" + name
+                              + "' (none, start, middle, end)");
+}
+
+std::string
+toString(SweepTiming::Stamp stamp)
+{
+  switch (stamp) {
+  case SweepTiming::Stamp::Start:
+    return "start";
+  case SweepTiming::Stamp::Middle:
+    return "middle";
+  case SweepTiming::Stamp::End:
+    return "end";
+  case SweepTiming::Stamp::None:
+    break;
+  }
+  return "none";
+}
+
 Frame
 Dataset::frame(std::size_t i) const
 {
@@ -36,6 +68,15 @@ Dataset::frame(std::size_t i) const
   loadScan(i, *f.scan, f.point_time);
   f.gnss = interpolateFix(gnss_, f.stamp);
   f.imu = interpolateImu(imu_, f.stamp);
+  const auto first
+      = std::lower_bound(imu_.begin(),
+                         imu_.end(),
+                         f.stamp - Frame::kImuWindow,
+                         [](const ImuSample& s, double t) { return s.stamp < t; });
+  for (auto it = first; it != imu_.end() && it->stamp <= f.stamp + Frame::kImuWindow;
+       ++it)
+    f.imu_window.push_back(*it);
+  f.sweep = info_.sweep;
   return f;
 }
 

@@ -69,6 +69,8 @@ KittiRawDataset::open(const std::string& drive_dir,
 
   // Without scans the time span is the OXTS one (the GNSS stream has its stamps).
   ds->fillInfo("KITTI raw", drive_dir);
+  // The stamps are the camera triggers, when the HDL-64E faces forward (frame.h).
+  ds->info_.sweep = SweepTiming::kitti();
   if (enu.hasOrigin())
     ds->info_.enu_origin_lat_lon_alt = enu.origin();
   return ds;

@@ -147,6 +147,28 @@ NativeDataset::open(const std::string& dir_str)
       const auto v = readVector(m["enu_origin"], 3, "enu_origin");
       ds->info_.enu_origin_lat_lon_alt = Eigen::Vector3d(v[0], v[1], v[2]);
     }
+    if (const auto sw = m["sweep"]) {
+      // Optional: how the points of a sweep are timed when the scans have no t field.
+      if (!sw.IsMap() || !sw["stamp"])
+        throw std::runtime_error("'sweep' must be a map with at least 'stamp'");
+      SweepTiming& t = ds->info_.sweep;
+      try {
+        t.stamp = parseSweepStamp(sw["stamp"].as<std::string>());
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string("sweep.stamp: ") + e.what());
+      }
+      if (sw["clockwise"])
+        t.clockwise = sw["clockwise"].as<bool>();
+      if (sw["period"])
+        t.period = sw["period"].as<double>();
+      if (sw["start_azimuth_deg"])
+        t.start_azimuth = sw["start_azimuth_deg"].as<double>() * M_PI / 180.0;
+      if (!(t.period > 0.0 && t.period <= 10.0))
+        throw std::runtime_error("sweep.period must lie in (0, 10] s (got "
+                                 + detail::formatDouble(t.period) + ")");
+      if (!std::isfinite(t.start_azimuth))
+        throw std::runtime_error("sweep.start_azimuth_deg must be finite");
+    }
     if (m["sensor"]) {
       if (!m["sensor"].IsMap())
         throw std::runtime_error("'sensor' is not a map");

@@ -163,6 +163,12 @@ NativeDatasetWriter::finish(const NativeDatasetContent& content)
       = vectorNode(content.extrinsics.gnss_lever_arm_scan.data(), 3);
   if (content.enu_origin_lat_lon_alt)
     m["enu_origin"] = vectorNode(content.enu_origin_lat_lon_alt->data(), 3);
+  if (content.sweep.stamp != SweepTiming::Stamp::None) {
+    m["sweep"]["stamp"] = toString(content.sweep.stamp);
+    m["sweep"]["clockwise"] = content.sweep.clockwise;
+    m["sweep"]["period"] = content.sweep.period;
+    m["sweep"]["start_azimuth_deg"] = content.sweep.start_azimuth * 180.0 / M_PI;
+  }
   m["sensor"] = YAML::Node(YAML::NodeType::Map);
   for (const auto& [k, v] : content.sensor)
     m["sensor"][k] = v;

@@ -61,6 +61,10 @@ ScanFolderDataset::open(const std::string& dir_str, double scan_period)
                    ? "scan folder (KITTI .bin)"
                    : "scan folder (PCD)",
                dir_str);
+  // KITTI-style .bin scans have no time field: they are taken as KITTI velodyne
+  // sweeps (frame.h). PCD scans carry their own `t` field or are taken as they are.
+  if (fs::path(ds->scan_files_.front()).extension() == ".bin")
+    ds->info_.sweep = SweepTiming::kitti();
   return ds;
 }
 

@@ -25,6 +25,9 @@ struct DatasetInfo
   double first_stamp = 0.0;
   double last_stamp = 0.0;
   Extrinsics extrinsics;
+  /// Timing of the points inside a sweep when the scans have no time field (each
+  /// reader declares its own; default: not known).
+  SweepTiming sweep;
   /// Geodetic origin of the map (ENU) frame when known (lat, lon in deg, alt in m).
   std::optional<Eigen::Vector3d> enu_origin_lat_lon_alt;
 
@@ -62,6 +65,14 @@ public:
   /** \brief Scan i with GNSS and IMU synchronised to its stamp. Throws
    * std::out_of_range when i >= size(), std::runtime_error on I/O errors. */
   Frame frame(std::size_t i) const;
+
+  /** \brief Replaces the reader's sweep timing (e.g. a PCD folder of nuScenes sweeps,
+   * which no reader can recognise); every frame read afterwards carries it. */
+  void
+  setSweepTiming(const SweepTiming& sweep)
+  {
+    info_.sweep = sweep;
+  }
 
   /** \brief The raw GNSS stream (all records, sorted by stamp). */
   const std::vector<GnssFix>&

@@ -11,7 +11,8 @@
  *  - calib_imu_to_velo.txt in DRIVE or its parent (the date folder).
  * GNSS: the OXTS position (the IMU, so the lever arm is T_scan_imu's translation),
  * covariance from pos_accuracy (see oxtsToFix). IMU: the OXTS attitude with its true
- * heading, given as-is (see oxtsToImu).
+ * heading, given as-is (see oxtsToImu). Sweep timing: SweepTiming::kitti() (the scan
+ * stamps are the camera triggers, with the lidar facing forward: mid-sweep).
  */
 #pragma once
 

@@ -6,7 +6,10 @@
  * Layout of a dataset folder DIR (all text files UTF-8, '#' starts a comment line):
  *  - DIR/manifest.yaml   format name + version, dataset name, preset, seed, counts,
  *                        extrinsics (T_scan_imu as 4x4 row-major, gnss_lever_arm_scan),
- *                        optional enu_origin [lat, lon, alt], free-form `sensor` map.
+ *                        optional enu_origin [lat, lon, alt], free-form `sensor` map,
+ *                        optional `sweep` {stamp: none|start|middle|end, clockwise,
+ *                        period (s), start_azimuth_deg} (SweepTiming; absent: none,
+ *                        the scans carry point times or are not distorted).
  *  - DIR/scans.csv       `index,stamp,file` one row per scan (file relative to DIR).
  *  - DIR/scans/NNNNNN.pcd binary PCD, fields x y z intensity [t] (t: s from stamp).
  *  - DIR/gnss.csv        `stamp,e,n,u,c_ee,c_en,c_eu,c_nn,c_nu,c_uu,status`
@@ -60,6 +63,7 @@ struct NativeDatasetContent
   Extrinsics extrinsics;
   std::optional<Eigen::Vector3d> enu_origin_lat_lon_alt;
   std::map<std::string, std::string> sensor; ///< free-form key/value sensor notes
+  SweepTiming sweep; ///< written as `sweep` unless its stamp is None
   std::vector<GnssFix> gnss;
   std::vector<ImuSample> imu;
   std::vector<StampedPose> ground_truth; ///< may be empty

@@ -6,7 +6,9 @@
  * Scans are the `.bin` or `.pcd` files directly in DIR, sorted by name (one kind only).
  * Stamps come from `DIR/timestamps.txt`, else from `DIR/../timestamps.txt` (the KITTI
  * `velodyne_points/{data,timestamps.txt}` layout), one per scan, KITTI date-time or
- * seconds; without either, scan i is stamped i * scan_period.
+ * seconds; without either, scan i is stamped i * scan_period. `.bin` folders declare
+ * the KITTI velodyne sweep timing (SweepTiming::kitti(): stamp at mid-sweep), PCD
+ * folders none (their points carry a `t` field, or are taken as undistorted).
  */
 #pragma once
 
