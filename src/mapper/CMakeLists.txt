@@ -14,6 +14,9 @@ add_library(pcl_penalty_icp_mapper
   local_map.cpp
   cut_map_tree.cpp
   cut_map.cpp
+  deskew.cpp
+  mapper_deskew.cpp
+  scan_stack.cpp
   mapper.cpp
   mapper_outputs.cpp
   output_folder.cpp

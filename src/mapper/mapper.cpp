@@ -197,7 +197,8 @@ Mapper::process(const io::Frame& frame)
   // 1. predict
   const std::clock_t cpu0 = std::clock();
   auto t0 = std::chrono::steady_clock::now();
-  const FilteredScan scan = filterScan(frame.scan, config_);
+  const FilteredScan scan = filterScan(deskewed(frame, report), config_);
+  last_scan_ = scan.full;
   report.points_in_scan = scan.voxel->size();
   // The fix in the map frame (ENU minus the map's offset).
   io::Frame frame_map = frame;

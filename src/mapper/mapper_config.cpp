@@ -178,7 +178,7 @@ field(T MapperConfig::*member)
           [member](const MapperConfig& c) {
             std::ostringstream os;
             os.precision(17);
-            os << c.*member;
+            os << std::boolalpha << c.*member;
             return os.str();
           }};
 }
@@ -214,6 +214,8 @@ fields()
     m["min_range"] = field(&MapperConfig::min_range);
     m["max_range"] = field(&MapperConfig::max_range);
     m["voxel_leaf"] = field(&MapperConfig::voxel_leaf);
+    m["deskew"] = field(&MapperConfig::deskew);
+    m["deskew_use_imu"] = field(&MapperConfig::deskew_use_imu);
     m["epsilon"] = field(&MapperConfig::epsilon);
     m["r_max"] = field(&MapperConfig::r_max);
     m["target_leaf"] = field(&MapperConfig::target_leaf);

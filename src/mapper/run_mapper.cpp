@@ -80,6 +80,8 @@ runMapper(const io::Dataset& dataset,
     const io::Frame frame = dataset.frame(i);
     checks.observe(frame);
     mapper.process(frame);
+    if (options.on_scan)
+      options.on_scan(mapper);
     ++done;
     progress.done = done;
     progress.elapsed_s = secondsSince(t0);

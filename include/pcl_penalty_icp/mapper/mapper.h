@@ -58,6 +58,10 @@ struct ScanReport
   std::string fallback_reason;
   std::string translation_source; ///< of the prior
   std::string rotation_source;
+  /// Motion compensation: "off", "none (...)" when it could not run, else the point
+  /// times' and the motion's sources, e.g. "point-time, rotation imu, translation
+  /// constant-velocity".
+  std::string deskew;
 };
 
 /** \brief The mapper. Not thread-safe; one scan at a time, stamps increasing. */
@@ -101,6 +105,14 @@ public:
    * like trajectory(). Reading it leaves the map unchanged (see
    * LocalMap::pointsWithNormals()). */
   pcl::PointCloud<pcl::PointNormal>::Ptr mapCloud() const;
+  /** \brief The last frame's scan as the mapper used it: finite, range-cropped and
+   * deskewed (when deskew ran), in its scan frame; insert it at trajectory().back()
+   * to stack the scans. Empty before the first frame. */
+  const pcl::PointCloud<pcl::PointXYZ>&
+  lastScan() const
+  {
+    return *last_scan_;
+  }
   /** \brief The map points only, in ENU. */
   pcl::PointCloud<pcl::PointXYZ>::Ptr mapPoints() const;
   /** \brief o, p_enu = p_map + o: where the map frame (localMap(), cutMap(), the
@@ -179,6 +191,10 @@ private:
   /** \brief Moves the map frame to offset `o` in ENU: the poses so far and the fixes
    * (of `prior` and the Prior's) follow. */
   void moveMapFrame(const Eigen::Vector3d& o, PriorEstimate& prior);
+  /** \brief The frame's scan moved into its frame at the stamp (deskew.h), or the
+   * scan itself when deskew is off or cannot run; report.deskew says which. */
+  pcl::PointCloud<pcl::PointXYZI>::ConstPtr deskewed(const io::Frame& frame,
+                                                     ScanReport& report) const;
   /** \brief Registers; returns the pose or sets report.fallback. */
   Eigen::Isometry3d registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
                                  const PriorEstimate& prior,
@@ -194,6 +210,7 @@ private:
   Eigen::Vector3d map_offset_ = Eigen::Vector3d::Zero();
   std::vector<io::StampedPose> trajectory_; ///< ENU
   std::vector<ScanReport> reports_;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr last_scan_{new pcl::PointCloud<pcl::PointXYZ>};
   bool have_stamp_ = false;
   double last_stamp_ = 0.0;
   std::size_t fallbacks_ = 0;

@@ -39,6 +39,16 @@ struct MapperConfig
   double max_range = 100.0; ///< m: drop returns farther
   double voxel_leaf = 0.5;  ///< m: voxel grid of the scan used for registration
 
+  // --- motion compensation (deskew.h) ---
+  /// Move every scan point into the scan frame at the stamp before registration and
+  /// insertion, with its time from the scan's time field or, without one, from its
+  /// azimuth and the reader's sweep timing (scans with neither are taken as they are).
+  bool deskew = true;
+  /// The rotation inside the sweep from the IMU orientations around it (least-squares
+  /// rate) where there are any; otherwise, and for the translation always, the
+  /// constant velocity of the last registrations.
+  bool deskew_use_imu = true;
+
   // --- map ---
   double epsilon = 0.05; ///< m: a scan point is inserted only if no map point is closer
   double r_max = 100.0;  ///< m: cut map radius around the sensor (<= 0: whole map)

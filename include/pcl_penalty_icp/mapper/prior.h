@@ -148,6 +148,19 @@ public:
    * GNSS increment moves by -delta with them. */
   void shiftFixes(const Eigen::Vector3d& delta);
 
+  /** \brief The motion between the last two poses given to update(), T_{k-2}^-1
+   * T_{k-1}, and the time between them (the constant velocity of the last
+   * registrations); false before two frames. */
+  bool
+  lastMotion(Eigen::Isometry3d& delta, double& dt) const
+  {
+    if (frames_ < 2 || !(last_dt_ > 0.0))
+      return false;
+    delta = last_delta_;
+    dt = last_dt_;
+    return true;
+  }
+
   HeadingOffsetEstimator&
   heading()
   {

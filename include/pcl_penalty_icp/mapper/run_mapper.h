@@ -43,6 +43,9 @@ struct RunOptions
   std::ostream* log = nullptr; ///< messages (null: std::cerr)
   /// Called after every scan and once when the loop ends (none when empty).
   std::function<void(const RunProgress&)> on_progress;
+  /// Called after every processed scan with the mapper (e.g. to stack
+  /// Mapper::lastScan() at trajectory().back()).
+  std::function<void(const Mapper&)> on_scan;
   /// Stop request, checked between scans (e.g. app::SigintStop::flag(), or a
   /// test's).
   const std::atomic<bool>* stop = nullptr;

@@ -1,0 +1,197 @@
+#include <pcl_penalty_icp/mapper/deskew.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+namespace {
+
+/// Exp of a rotation vector.
+Eigen::Matrix3d
+expRotation(const Eigen::Vector3d& phi)
+{
+  const double angle = phi.norm();
+  if (angle < 1e-12)
+    return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
+}
+
+/// Log of a rotation, as a rotation vector.
+Eigen::Vector3d
+logRotation(const Eigen::Matrix3d& R)
+{
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d
+hat(const Eigen::Vector3d& v)
+{
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// V(phi) of D1 (the left Jacobian of SO(3)).
+Eigen::Matrix3d
+leftJacobian(const Eigen::Vector3d& phi)
+{
+  const double a = phi.norm();
+  const Eigen::Matrix3d P = hat(phi);
+  if (a < 1e-6)
+    return Eigen::Matrix3d::Identity() + 0.5 * P + P * P / 6.0;
+  return Eigen::Matrix3d::Identity() + (1.0 - std::cos(a)) / (a * a) * P
+         + (a - std::sin(a)) / (a * a * a) * P * P;
+}
+
+/// Time fields beyond this from the stamp are not offsets within one sweep.
+constexpr double kMaxPointTime = 1.0; // s
+
+} // namespace
+
+Eigen::Isometry3d
+sweepPose(const SweepMotion& motion, double t)
+{
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d phi = motion.angular_velocity * t;
+  T.linear() = expRotation(phi); // D1
+  T.translation() = leftJacobian(phi) * motion.linear_velocity * t;
+  return T;
+}
+
+SweepMotion
+constantVelocityMotion(const Eigen::Isometry3d& delta, double dt)
+{
+  SweepMotion m;
+  if (!(std::isfinite(dt) && dt > 0.0) || !delta.matrix().allFinite())
+    return m;
+  const Eigen::Vector3d phi = logRotation(delta.linear());
+  m.angular_velocity = phi / dt;
+  m.linear_velocity = leftJacobian(phi).inverse() * delta.translation() / dt;
+  m.rotation_source = "constant-velocity";
+  m.translation_source = "constant-velocity";
+  return m;
+}
+
+std::optional<Eigen::Vector3d>
+imuAngularVelocity(const std::vector<io::ImuSample>& samples,
+                   double t0,
+                   double t1,
+                   const Eigen::Matrix3d& R_scan_imu)
+{
+  std::vector<const io::ImuSample*> in;
+  for (const auto& s : samples)
+    if (s.stamp >= t0 && s.stamp <= t1 && s.orientation.coeffs().allFinite()
+        && s.orientation.norm() > 0.5)
+      in.push_back(&s);
+  if (in.size() < 3 || !(in.back()->stamp - in.front()->stamp >= 0.5 * (t1 - t0)))
+    return std::nullopt;
+  const double mid = 0.5 * (t0 + t1);
+  const io::ImuSample* ref = *std::min_element(
+      in.begin(), in.end(), [mid](const io::ImuSample* a, const io::ImuSample* b) {
+        return std::abs(a->stamp - mid) < std::abs(b->stamp - mid);
+      });
+  const Eigen::Quaterniond R_ref_inv = ref->orientation.normalized().conjugate();
+  // Least-squares line phi_i = a + w (t_i - t_mean) through the rotation vectors.
+  double t_mean = 0.0;
+  Eigen::Vector3d phi_mean = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> phi(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    phi[i]
+        = logRotation((R_ref_inv * in[i]->orientation.normalized()).toRotationMatrix());
+    t_mean += in[i]->stamp;
+    phi_mean += phi[i];
+  }
+  t_mean /= static_cast<double>(in.size());
+  phi_mean /= static_cast<double>(in.size());
+  double stt = 0.0;
+  Eigen::Vector3d stp = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const double dt = in[i]->stamp - t_mean;
+    stt += dt * dt;
+    stp += dt * (phi[i] - phi_mean);
+  }
+  if (!(stt > 0.0))
+    return std::nullopt;
+  // Rotation vectors in the IMU frame at the reference: the body rate, turned into
+  // the scan frame.
+  const Eigen::Vector3d w = R_scan_imu * (stp / stt);
+  if (!w.allFinite())
+    return std::nullopt;
+  return w;
+}
+
+std::vector<float>
+azimuthPointTimes(const pcl::PointCloud<pcl::PointXYZI>& scan,
+                  const io::SweepTiming& timing)
+{
+  std::vector<float> out;
+  if (timing.stamp == io::SweepTiming::Stamp::None)
+    return out;
+  const double r = timing.stamp == io::SweepTiming::Stamp::Start    ? 0.0
+                   : timing.stamp == io::SweepTiming::Stamp::Middle ? 0.5
+                                                                    : 1.0;
+  const double s = timing.clockwise ? -1.0 : 1.0;
+  const double two_pi = 2.0 * M_PI;
+  out.resize(scan.size(), 0.0f);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const auto& p = scan[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      continue;
+    double a = s * (std::atan2(double(p.y), double(p.x)) - timing.start_azimuth);
+    a = std::fmod(a, two_pi);
+    if (a < 0.0)
+      a += two_pi;
+    out[i] = static_cast<float>((a / two_pi - r) * timing.period); // D3
+  }
+  return out;
+}
+
+std::vector<float>
+framePointTimes(const io::Frame& frame, std::string& source)
+{
+  source.clear();
+  if (!frame.scan)
+    return {};
+  if (!frame.point_time.empty() && frame.point_time.size() == frame.scan->size()) {
+    const auto [lo, hi]
+        = std::minmax_element(frame.point_time.begin(), frame.point_time.end());
+    if (std::isfinite(*lo) && std::isfinite(*hi) && *lo >= -kMaxPointTime
+        && *hi <= kMaxPointTime) {
+      source = "point-time";
+      return frame.point_time;
+    }
+    source = "none (point times beyond 1 s of the stamp)";
+    return {};
+  }
+  std::vector<float> t = azimuthPointTimes(*frame.scan, frame.sweep);
+  if (!t.empty())
+    source = "azimuth";
+  return t;
+}
+
+void
+deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
+           const std::vector<float>& times,
+           const SweepMotion& motion)
+{
+  if (times.size() != scan.size())
+    throw std::invalid_argument("deskewScan: " + std::to_string(times.size())
+                                + " point times for " + std::to_string(scan.size())
+                                + " points");
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    auto& p = scan[i];
+    const double t = times[i];
+    const Eigen::Vector3d q
+        = sweepPose(motion, t) * Eigen::Vector3d(p.x, p.y, p.z); // D2
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
+  }
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

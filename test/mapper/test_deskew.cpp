@@ -1,0 +1,230 @@
+// Motion compensation (deskew.h): D1 against the group law, a distorted simulated
+// sweep moved back onto the true surfaces, the IMU rate, the frame's point times, and
+// the azimuth timing of a real KITTI-360 scan.
+#include <pcl_penalty_icp/io/cloud_io.h>
+#include <pcl_penalty_icp/io/scan_folder_dataset.h>
+#include <pcl_penalty_icp/mapper/deskew.h>
+#include <pcl_penalty_icp/sim/lidar.h>
+#include <pcl_penalty_icp/sim/world.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+using namespace pcl_penalty_icp;
+namespace mp = pcl_penalty_icp::mapper;
+
+namespace {
+
+/// A car on an arc: 6 m/s forward, 30 deg/s of yaw, a little pitch rate.
+mp::SweepMotion
+arcMotion()
+{
+  mp::SweepMotion m;
+  m.linear_velocity = Eigen::Vector3d(6.0, 0.0, 0.0);
+  m.angular_velocity = Eigen::Vector3d(0.0, 0.05, 30.0 * M_PI / 180.0);
+  m.rotation_source = m.translation_source = "test";
+  return m;
+}
+
+/// Flat ground and a ring of buildings around the origin.
+sim::World
+townWorld()
+{
+  std::vector<sim::OrientedBox> boxes;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2.0 * M_PI * k / 12.0;
+    sim::OrientedBox b;
+    b.center = Eigen::Vector3d(18.0 * std::cos(a), 18.0 * std::sin(a), 3.0);
+    b.half_extent = Eigen::Vector3d(2.0, 3.0, 3.0);
+    b.yaw = a + 0.3;
+    boxes.push_back(b);
+  }
+  return sim::World(sim::Terrain::flat(-60, -60, 1.0, 120, 120, 0.0), {}, {}, boxes);
+}
+
+/// Percentile q of the distances of the scan's points (scan frame, placed at T) to
+/// the true surface.
+double
+surfacePercentile(const sim::World& world,
+                  const pcl::PointCloud<pcl::PointXYZI>& scan,
+                  const Eigen::Isometry3d& T,
+                  double q)
+{
+  std::vector<double> d;
+  for (const auto& p : scan)
+    d.push_back(world.distanceToSurface(T * Eigen::Vector3d(p.x, p.y, p.z)));
+  std::sort(d.begin(), d.end());
+  return d.empty() ? NAN : d[static_cast<std::size_t>(q * (d.size() - 1))];
+}
+
+} // namespace
+
+TEST(Deskew, SweepPoseIsTheExponentialOfTheTwist)
+{
+  const mp::SweepMotion m = arcMotion();
+  const Eigen::Isometry3d a = mp::sweepPose(m, 0.03), b = mp::sweepPose(m, 0.05);
+  // Exp((s + t) xi) = Exp(s xi) Exp(t xi) for a constant twist.
+  EXPECT_TRUE((a * b).isApprox(mp::sweepPose(m, 0.08), 1e-12));
+  EXPECT_TRUE(mp::sweepPose(m, 0.0).isApprox(Eigen::Isometry3d::Identity(), 1e-15));
+  // The constant velocity of a registration pair gives the twist back.
+  const mp::SweepMotion cv = mp::constantVelocityMotion(mp::sweepPose(m, 0.4), 0.4);
+  EXPECT_LT((cv.linear_velocity - m.linear_velocity).norm(), 1e-9);
+  EXPECT_LT((cv.angular_velocity - m.angular_velocity).norm(), 1e-9);
+  EXPECT_EQ(cv.translation_source, "constant-velocity");
+  EXPECT_TRUE(mp::constantVelocityMotion(a, 0.0).translation_source.empty());
+}
+
+// The acceptance check of issue #12: a sweep fired while the lidar moves on an arc,
+// deskewed with the motion, lies on the true surfaces as the undistorted sweep does
+// (range noise off, so both are exact up to float rounding: under 2 mm), while the raw
+// distorted sweep is off by decimetres.
+TEST(Deskew, DistortedSimulatedSweepLiesWithin2mmOfTheSurfacesAfterDeskew)
+{
+  const sim::World world = townWorld();
+  sim::LidarConfig cfg;
+  cfg.range_noise_m = 0.0;
+  cfg.max_range_m = 50.0;
+  const sim::Lidar lidar(cfg);
+  Eigen::Isometry3d T0 = Eigen::Isometry3d::Identity();
+  T0.translation() = Eigen::Vector3d(-3.0, 1.0, 1.8);
+  const mp::SweepMotion m = arcMotion();
+  const double stamp = 100.0;
+  const sim::PoseAt pose = [&](double t) { return T0 * mp::sweepPose(m, t - stamp); };
+
+  const sim::LidarScan undistorted = lidar.scan(world, pose, stamp, 7, false);
+  const sim::LidarScan distorted = lidar.scan(world, pose, stamp, 7, true);
+  ASSERT_EQ(distorted.point_time.size(), distorted.cloud.size());
+  ASSERT_GT(distorted.cloud.size(), 10000u);
+
+  const double p95_undistorted = surfacePercentile(world, undistorted.cloud, T0, 0.95);
+  const double p95_raw = surfacePercentile(world, distorted.cloud, T0, 0.95);
+  pcl::PointCloud<pcl::PointXYZI> deskewed = distorted.cloud;
+  mp::deskewScan(deskewed, distorted.point_time, m);
+  const double p95_deskewed = surfacePercentile(world, deskewed, T0, 0.95);
+  const double max_deskewed = surfacePercentile(world, deskewed, T0, 1.0);
+  std::cout << "surface distance p95: undistorted " << p95_undistorted << " m, raw "
+            << p95_raw << " m, deskewed " << p95_deskewed << " m (max " << max_deskewed
+            << " m)\n";
+  EXPECT_LT(p95_undistorted, 2e-3);
+  EXPECT_GT(p95_raw, 0.1); // 6 m/s over 0.1 s and 3 deg of yaw at 18 m
+  EXPECT_LT(max_deskewed, 2e-3);
+
+  // The same with the motion the mapper has: the constant velocity of two poses 0.4 s
+  // apart (the IMU's rate is checked below).
+  pcl::PointCloud<pcl::PointXYZI> cv = distorted.cloud;
+  mp::deskewScan(
+      cv, distorted.point_time, mp::constantVelocityMotion(mp::sweepPose(m, 0.4), 0.4));
+  EXPECT_LT(surfacePercentile(world, cv, T0, 1.0), 2e-3);
+  EXPECT_THROW(mp::deskewScan(cv, {0.0f}, m), std::invalid_argument);
+}
+
+// The IMU rate: the least-squares slope over 100 Hz samples with the simulator's white
+// noise (0.3 deg on yaw, 0.15 on roll/pitch) is within 0.05 rad/s (about 4 sigma of
+// the slope over 31 samples in 0.3 s) of the true rate, turned into the scan frame.
+TEST(Deskew, ImuRateFromNoisySamples)
+{
+  const mp::SweepMotion m = arcMotion();
+  Eigen::Matrix3d R_scan_imu
+      = Eigen::AngleAxisd(27.0 * M_PI / 180.0, Eigen::Vector3d::UnitY())
+            .toRotationMatrix();
+  const Eigen::Quaterniond R_world_scan0(
+      Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<io::ImuSample> imu;
+  for (int k = -15; k <= 15; ++k) {
+    const double t = 0.01 * k;
+    // R_world_imu(t) = R_world_scan(t) R_scan_imu, R_world_scan(t) = R0 Exp(w t).
+    const Eigen::Matrix3d R
+        = R_world_scan0.toRotationMatrix() * mp::sweepPose(m, t).linear() * R_scan_imu;
+    const Eigen::Vector3d noise(n(rng) * 0.15, n(rng) * 0.15, n(rng) * 0.3);
+    io::ImuSample s;
+    s.stamp = 50.0 + t;
+    s.orientation = Eigen::Quaterniond(
+        R * Eigen::AngleAxisd(noise.norm() * M_PI / 180.0, noise.normalized()));
+    imu.push_back(s);
+  }
+  const auto w = mp::imuAngularVelocity(imu, 49.85, 50.15, R_scan_imu);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_LT((*w - m.angular_velocity).norm(), 0.05) << w->transpose();
+  // Too few samples, or samples covering too little of the window: none.
+  EXPECT_FALSE(mp::imuAngularVelocity(imu, 49.99, 50.0, R_scan_imu).has_value());
+  EXPECT_FALSE(mp::imuAngularVelocity(imu, 49.85, 51.0, R_scan_imu).has_value());
+}
+
+TEST(Deskew, FramePointTimesPreferTheTimeField)
+{
+  io::Frame f;
+  f.scan.reset(new pcl::PointCloud<pcl::PointXYZI>);
+  pcl::PointXYZI p;
+  p.x = 0.0f;
+  p.y = 5.0f; // azimuth +90 deg
+  p.z = 0.0f;
+  f.scan->push_back(p);
+  std::string source;
+  EXPECT_TRUE(mp::framePointTimes(f, source).empty()); // no field, timing unknown
+  EXPECT_TRUE(source.empty());
+  f.sweep = io::SweepTiming::kitti(); // counter-clockwise from behind, stamp mid-sweep
+  auto t = mp::framePointTimes(f, source);
+  EXPECT_EQ(source, "azimuth");
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NEAR(t[0], -0.025, 1e-6); // 90 deg before facing forward: a quarter sweep
+  f.sweep.clockwise = true;
+  EXPECT_NEAR(mp::framePointTimes(f, source)[0], 0.025, 1e-6);
+  f.sweep.stamp = io::SweepTiming::Stamp::End;
+  EXPECT_NEAR(mp::framePointTimes(f, source)[0], -0.025 - 0.05, 1e-6);
+  f.point_time = {0.07f};
+  EXPECT_EQ(mp::framePointTimes(f, source), std::vector<float>{0.07f});
+  EXPECT_EQ(source, "point-time");
+  f.point_time = {1.5e9f}; // absolute stamps are not offsets within a sweep
+  EXPECT_TRUE(mp::framePointTimes(f, source).empty());
+  EXPECT_NE(source.find("beyond 1 s"), std::string::npos);
+}
+
+// A real KITTI-360 sweep (HDL-64E), read through the scan-folder reader with its
+// declared KITTI timing: the .bin stores the 64 rings one after the other, each in
+// firing order, so the azimuth times must increase monotonically along each ring and
+// drop back only at a ring's end. A wrong spin direction makes them decrease; a wrong
+// start azimuth puts a drop inside every ring.
+TEST(Deskew, AzimuthTimesOfKitti360IncreaseOverEachRing)
+{
+  const std::string dir = std::string(PPI_SHARED_DATA_DIR)
+                          + "/kitti360_0000_3000-3029/velodyne_points/data";
+  if (!std::filesystem::is_directory(dir))
+    GTEST_SKIP() << dir << " not found";
+  const auto ds = io::ScanFolderDataset::open(dir);
+  EXPECT_EQ(ds->info().sweep.stamp, io::SweepTiming::Stamp::Middle);
+  const io::Frame f = ds->frame(0);
+  std::string source;
+  const std::vector<float> t = mp::framePointTimes(f, source);
+  EXPECT_EQ(source, "azimuth");
+  ASSERT_EQ(t.size(), f.scan->size());
+  ASSERT_GT(t.size(), 100000u);
+  std::size_t drops = 0, decreases = 0, run = 0, longest_run = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const float d = t[i] - t[i - 1];
+    if (d < -0.05f) {
+      ++drops; // a new ring starts behind the car
+      longest_run = std::max(longest_run, run);
+      run = 0;
+    } else if (d < 0.0f) {
+      ++decreases;
+    } else {
+      ++run;
+    }
+  }
+  longest_run = std::max(longest_run, run);
+  const auto [lo, hi] = std::minmax_element(t.begin(), t.end());
+  std::cout << t.size() << " points, " << drops << " ring ends, " << decreases
+            << " decreases, times " << *lo << " .. " << *hi << " s\n";
+  EXPECT_EQ(decreases, 0u);
+  EXPECT_GE(drops, 60u); // 64 lasers
+  EXPECT_LE(drops, 70u);
+  EXPECT_GT(longest_run, 1500u); // a full ring at 0.18 deg
+  EXPECT_GE(*lo, -0.05f);
+  EXPECT_LE(*hi, 0.05f);
+}
