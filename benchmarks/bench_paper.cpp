@@ -10,6 +10,12 @@
 //   prior,baseline,penalty-gnss,penalty]
 //               [--every 5] [--max-scans 0] [--out bench_paper_out] [--data DIR]
 //               [--no-rmax] [--samples 20000] [--seed 0]
+//               [--motion-distortion on|off] [--deskew on|off]
+//
+// The simulated scans are motion-distorted (the simulator's default) unless
+// --motion-distortion off; the mapper deskews them unless --deskew off. Crispness is
+// measured on the map and on the scans stacked at the run's poses (one point in 4 of
+// every mapped scan, as the mapper used it: the same points for every run).
 //
 // Outputs under --out: bench_paper.csv, bench_paper.md, <preset>/groundtruth.tum and,
 // per run, <preset>/<mode>/{trajectory.tum,scans.csv,summary.txt,map.pcd,errors.csv}
@@ -25,6 +31,7 @@
 #include <pcl_penalty_icp/io/trajectory_io.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>
+#include <pcl_penalty_icp/mapper/scan_stack.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 #include <pcl_penalty_icp/sim/simulation.h>
 #include <pcl_penalty_icp/sim/world.h>
@@ -59,7 +66,19 @@ struct Options
   bool no_rmax = false;
   std::size_t samples = 20000;
   std::uint64_t seed = 0; // 0: the preset's
+  bool distortion = true;
+  bool deskew = true;
 };
+
+bool
+onOff(const std::string& flag, const std::string& v)
+{
+  if (v == "on")
+    return true;
+  if (v == "off")
+    return false;
+  throw std::invalid_argument(flag + " takes on or off (got '" + v + "')");
+}
 
 std::vector<std::string>
 splitList(const std::string& s)
@@ -82,7 +101,7 @@ struct Row
   double rpe10 = 0, rpe100 = 0, rpe10_deg = 0;
   double loop_gap = 0, loop_gap_z = 0;
   double pitch_rms = 0, pitch_rms_open = 0, roll_rms = 0;
-  double entropy = 0, thickness = 0;
+  double entropy = 0, thickness = 0, stacked_thickness = 0;
   double surf_mean = 0, surf_p95 = 0;
   double time_median_ms = 0, time_mean_ms = 0, bytes_per_point = 0;
 };
@@ -186,39 +205,49 @@ int
 main(int argc, char** argv)
 {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-        throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--presets")
-      opt.presets = splitList(value());
-    else if (a == "--modes")
-      opt.modes = splitList(value());
-    else if (a == "--every")
-      opt.every = std::max(1, std::atoi(value().c_str()));
-    else if (a == "--max-scans")
-      opt.max_scans = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--out")
-      opt.out = value();
-    else if (a == "--data")
-      opt.data = value();
-    else if (a == "--samples")
-      opt.samples = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--seed")
-      opt.seed = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--no-rmax")
-      opt.no_rmax = true;
-    else {
-      std::fprintf(stderr,
-                   "usage: %s [--presets lake,forest,skidoo] [--modes "
-                   "prior,baseline,penalty-gnss,penalty] [--every N] [--max-scans N] "
-                   "[--out DIR] [--data DIR] [--no-rmax] [--samples N] [--seed S]\n",
-                   argv[0]);
-      return 1;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const auto value = [&]() -> std::string {
+        if (i + 1 >= argc)
+          throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--presets")
+        opt.presets = splitList(value());
+      else if (a == "--modes")
+        opt.modes = splitList(value());
+      else if (a == "--every")
+        opt.every = std::max(1, std::atoi(value().c_str()));
+      else if (a == "--max-scans")
+        opt.max_scans = std::strtoull(value().c_str(), nullptr, 10);
+      else if (a == "--out")
+        opt.out = value();
+      else if (a == "--data")
+        opt.data = value();
+      else if (a == "--samples")
+        opt.samples = std::strtoull(value().c_str(), nullptr, 10);
+      else if (a == "--seed")
+        opt.seed = std::strtoull(value().c_str(), nullptr, 10);
+      else if (a == "--no-rmax")
+        opt.no_rmax = true;
+      else if (a == "--motion-distortion")
+        opt.distortion = onOff(a, value());
+      else if (a == "--deskew")
+        opt.deskew = onOff(a, value());
+      else {
+        std::fprintf(stderr,
+                     "usage: %s [--presets lake,forest,skidoo] [--modes "
+                     "prior,baseline,penalty-gnss,penalty] [--every N] [--max-scans N] "
+                     "[--out DIR] [--data DIR] [--no-rmax] [--samples N] [--seed S] "
+                     "[--motion-distortion on|off] [--deskew on|off]\n",
+                     argv[0]);
+        return 1;
+      }
     }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "bench_paper: %s\n", e.what());
+    return 1;
   }
   if (opt.data.empty())
     opt.data = opt.out + "/datasets";
@@ -230,11 +259,13 @@ main(int argc, char** argv)
     for (const auto& preset : opt.presets) {
       auto sim_config = ppi::sim::presetConfig(preset);
       sim_config.every_n = opt.every;
+      sim_config.motion_distortion = opt.distortion;
       if (opt.seed != 0)
         sim_config.seed = opt.seed;
       const std::string ds_dir = opt.data + "/" + preset + "_every"
                                  + std::to_string(opt.every) + "_seed"
-                                 + std::to_string(sim_config.seed);
+                                 + std::to_string(sim_config.seed)
+                                 + (opt.distortion ? "_distorted" : "_undistorted");
       if (!ppi::io::NativeDataset::looksLike(ds_dir)) {
         std::printf("[%s] simulating (every %d) into %s\n",
                     preset.c_str(),
@@ -258,6 +289,7 @@ main(int argc, char** argv)
       for (const auto& m : opt.modes) {
         ppi::mapper::MapperConfig c;
         c.mode = ppi::mapper::parseMapperMode(m);
+        c.deskew = opt.deskew;
         if (preset == "skidoo")
           c.epsilon = 0.10; // the paper's value for the 2 km loop (memory)
         runs.emplace_back(ppi::mapper::toString(c.mode), c);
@@ -265,6 +297,7 @@ main(int argc, char** argv)
       if (opt.no_rmax) {
         ppi::mapper::MapperConfig c;
         c.r_max = 0.0;
+        c.deskew = opt.deskew;
         if (preset == "skidoo")
           c.epsilon = 0.10;
         runs.emplace_back("penalty-nocut", c);
@@ -281,6 +314,8 @@ main(int argc, char** argv)
         // Ctrl-C ends this run early (its outputs still written), then the next starts.
         const ppi::app::SigintStop sigint;
         ro.stop = &sigint.flag();
+        ppi::mapper::ScanStack stack(4);
+        ro.on_scan = [&stack](const ppi::mapper::Mapper& m) { stack.add(m); };
         const auto summary = ppi::mapper::runMapper(*dataset, config, run_dir, ro);
         Row row;
         row.preset = preset;
@@ -293,6 +328,8 @@ main(int argc, char** argv)
         row.bytes_per_point = summary.bytes_per_point;
         evaluate(run_dir, gt, dataset->sensor(), simulation.world(), opt.samples, row);
         row.map_points = summary.map_points;
+        row.stacked_thickness
+            = ppi::eval::meanPlaneThickness(stack.cloud(), 0.3, opt.samples);
         rows.push_back(row);
       }
     }
@@ -301,59 +338,83 @@ main(int argc, char** argv)
     return 1;
   }
 
-  ppi::io::CsvTable csv({"preset",         "mode",          "route_m",
-                         "scans",          "ate_m",         "ate_max_m",
-                         "ate_rot_deg",    "ate_aligned_m", "rpe10_m",
-                         "rpe10_deg",      "rpe100_m",      "loop_gap_m",
-                         "loop_gap_z_m",   "pitch_rms_deg", "pitch_rms_open_deg",
-                         "roll_rms_deg",   "entropy",       "thickness_m",
-                         "surface_mean_m", "surface_p95_m", "time_median_ms",
-                         "time_mean_ms",   "map_points",    "bytes_per_point",
+  ppi::io::CsvTable csv({"preset",
+                         "mode",
+                         "route_m",
+                         "scans",
+                         "ate_m",
+                         "ate_max_m",
+                         "ate_rot_deg",
+                         "ate_aligned_m",
+                         "rpe10_m",
+                         "rpe10_deg",
+                         "rpe100_m",
+                         "loop_gap_m",
+                         "loop_gap_z_m",
+                         "pitch_rms_deg",
+                         "pitch_rms_open_deg",
+                         "roll_rms_deg",
+                         "entropy",
+                         "thickness_m",
+                         "stacked_thickness_m",
+                         "surface_mean_m",
+                         "surface_p95_m",
+                         "time_median_ms",
+                         "time_mean_ms",
+                         "map_points",
+                         "bytes_per_point",
                          "fallbacks"});
   std::ostringstream md;
   md << "# bench_paper\n\nSimulated presets (every " << opt.every
-     << " scans), the four mapper configurations. ATE/RPE/loop gap in m against the "
-        "simulator's ground truth; crispness on the map (radius 0.3 m, lower is "
-        "crisper); "
+     << " scans, motion distortion " << (opt.distortion ? "on" : "off") << ", deskew "
+     << (opt.deskew ? "on" : "off")
+     << "), the four mapper configurations. ATE/RPE/loop gap in m against the "
+        "simulator's ground truth; crispness on the map and on the scans stacked at "
+        "the run's poses (stacked: one point in 4 of every scan, the same points for "
+        "every run) (radius 0.3 m, lower is crisper); "
         "surface: distance of map points to the true world surface.\n\n"
      << "| preset | mode | ATE m | ATE aligned m | RPE/10 m | RPE/100 m | loop gap m | "
-        "pitch RMS deg | pitch RMS open deg | entropy | thickness cm | surface mean cm "
+        "pitch RMS deg | pitch RMS open deg | entropy | thickness cm | stacked cm | "
+        "surface mean cm "
         "| "
         "ms/scan | map points | B/point | fallbacks |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::printf("\n%-7s %-14s %7s %7s %7s %7s %7s %7s %7s %8s %7s %7s %7s %9s %6s %5s\n",
-              "preset",
-              "mode",
-              "ATE",
-              "ATEal",
-              "RPE10",
-              "RPE100",
-              "gap",
-              "pitch",
-              "p.open",
-              "entropy",
-              "thick",
-              "surf",
-              "ms",
-              "points",
-              "B/pt",
-              "fb");
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::printf(
+      "\n%-7s %-14s %7s %7s %7s %7s %7s %7s %7s %8s %7s %7s %7s %7s %9s %6s %5s\n",
+      "preset",
+      "mode",
+      "ATE",
+      "ATEal",
+      "RPE10",
+      "RPE100",
+      "gap",
+      "pitch",
+      "p.open",
+      "entropy",
+      "thick",
+      "stack",
+      "surf",
+      "ms",
+      "points",
+      "B/pt",
+      "fb");
   for (const auto& r : rows) {
     csv.row() << r.preset << r.mode << r.route_m << r.scans << r.ate << r.ate_max
               << r.ate_rot << r.ate_aligned << r.rpe10 << r.rpe10_deg << r.rpe100
               << r.loop_gap << r.loop_gap_z << r.pitch_rms << r.pitch_rms_open
-              << r.roll_rms << r.entropy << r.thickness << r.surf_mean << r.surf_p95
-              << r.time_median_ms << r.time_mean_ms << r.map_points << r.bytes_per_point
-              << r.fallbacks;
+              << r.roll_rms << r.entropy << r.thickness << r.stacked_thickness
+              << r.surf_mean << r.surf_p95 << r.time_median_ms << r.time_mean_ms
+              << r.map_points << r.bytes_per_point << r.fallbacks;
     md << "| " << r.preset << " | " << r.mode << " | " << fmt(r.ate) << " | "
        << fmt(r.ate_aligned) << " | " << fmt(r.rpe10) << " | " << fmt(r.rpe100) << " | "
        << fmt(r.loop_gap) << " | " << fmt(r.pitch_rms, 2) << " | "
        << fmt(r.pitch_rms_open, 2) << " | " << fmt(r.entropy, 2) << " | "
-       << fmt(100 * r.thickness, 2) << " | " << fmt(100 * r.surf_mean, 2) << " | "
-       << fmt(r.time_median_ms, 1) << " | " << r.map_points << " | "
-       << fmt(r.bytes_per_point, 1) << " | " << r.fallbacks << " |\n";
+       << fmt(100 * r.thickness, 2) << " | " << fmt(100 * r.stacked_thickness, 2)
+       << " | " << fmt(100 * r.surf_mean, 2) << " | " << fmt(r.time_median_ms, 1)
+       << " | " << r.map_points << " | " << fmt(r.bytes_per_point, 1) << " | "
+       << r.fallbacks << " |\n";
     std::printf(
-        "%-7s %-14s %7.3f %7.3f %7.3f %7.3f %7.3f %7.2f %7.2f %8.3f %7.4f %7.4f "
+        "%-7s %-14s %7.3f %7.3f %7.3f %7.3f %7.3f %7.2f %7.2f %8.3f %7.4f %7.4f %7.4f "
         "%7.1f %9zu %6.1f %5zu\n",
         r.preset.c_str(),
         r.mode.c_str(),
@@ -366,6 +427,7 @@ main(int argc, char** argv)
         r.pitch_rms_open,
         r.entropy,
         r.thickness,
+        r.stacked_thickness,
         r.surf_mean,
         r.time_median_ms,
         r.map_points,

@@ -30,7 +30,7 @@ main(int argc, char** argv)
   double snow = 0.0;
   double yaw_offset = 0.0;
   namespace ppi_app = pcl_penalty_icp::app;
-  bool distortion = false;
+  bool distortion = true;
   bool optimistic = false;
   bool quiet = false;
   std::string name;
@@ -51,7 +51,10 @@ main(int argc, char** argv)
       ->check(ppi_app::finiteReal(0.0, 1.0));
   app.add_option("--yaw-offset", yaw_offset, "magnetometer heading offset, deg")
       ->check(ppi_app::finiteReal(-360.0, 360.0));
-  app.add_flag("--motion-distortion", distortion, "per-column poses + per-point times");
+  app.add_flag("--motion-distortion,!--no-motion-distortion",
+               distortion,
+               "per-column poses + per-point times (default on; "
+               "--no-motion-distortion: every column from the stamp's pose)");
   app.add_flag("--optimistic-gnss", optimistic, "report GNSS covariance too small");
   app.add_flag("-q,--quiet", quiet, "no progress output");
   CLI11_PARSE(app, argc, argv);

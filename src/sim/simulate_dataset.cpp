@@ -33,6 +33,14 @@ simulateDataset(const SimulationConfig& config,
   content.extrinsics = sim.extrinsics();
   content.enu_origin_lat_lon_alt = config.enu_origin_lat_lon_alt;
   content.sensor = sim.sensorNotes(written);
+  // The lidar (lidar.h): clockwise from azimuth 0, the stamp at the start of the
+  // revolution. Without distortion the scans are instantaneous: nothing to declare.
+  if (config.motion_distortion) {
+    content.sweep.stamp = io::SweepTiming::Stamp::Start;
+    content.sweep.clockwise = true;
+    content.sweep.period = 1.0 / config.lidar.rate_hz;
+    content.sweep.start_azimuth = 0.0;
+  }
 
   std::vector<double> stamps;
   for (std::size_t k = 0; k < written.size(); ++k) {

@@ -30,7 +30,9 @@ struct SimulationConfig
   int every_n = 1;           ///< write one scan in N (GNSS/IMU streams stay complete)
   std::size_t max_scans = 0; ///< stop after this many written scans (0 = all)
   double snow_rate = 0.0;    ///< probability per ray of a falling-flake return
-  bool motion_distortion = false;    ///< per-column poses and per-point times
+  /// Per-column poses and per-point times, as a real spinning lidar reports them (on
+  /// by default: real sensors distort; the mapper deskews, MapperConfig::deskew).
+  bool motion_distortion = true;
   double start_stamp = 1551398400.0; ///< s (2019-03-01 UTC)
   double start_heading_deg = 0.0;    ///< ENU heading of the first leg
   std::vector<RouteLeg> route;
