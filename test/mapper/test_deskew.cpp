@@ -172,11 +172,12 @@ TEST(Deskew, FramePointTimesPreferTheTimeField)
   auto t = mp::framePointTimes(f, source);
   EXPECT_EQ(source, "azimuth");
   ASSERT_EQ(t.size(), 1u);
-  EXPECT_NEAR(t[0], -0.025, 1e-6); // 90 deg before facing forward: a quarter sweep
-  f.sweep.clockwise = true;
-  EXPECT_NEAR(mp::framePointTimes(f, source)[0], 0.025, 1e-6);
-  f.sweep.stamp = io::SweepTiming::Stamp::End;
-  EXPECT_NEAR(mp::framePointTimes(f, source)[0], -0.025 - 0.05, 1e-6);
+  // Counter-clockwise, the left (+90 deg) comes a quarter sweep after forward.
+  EXPECT_NEAR(t[0], 0.025, 1e-6);
+  f.sweep.clockwise = true; // ... clockwise a quarter sweep before
+  EXPECT_NEAR(mp::framePointTimes(f, source)[0], -0.025, 1e-6);
+  f.sweep.stamp = io::SweepTiming::Stamp::End; // a quarter into a sweep ending at 0
+  EXPECT_NEAR(mp::framePointTimes(f, source)[0], 0.025 - 0.1, 1e-6);
   f.point_time = {0.07f};
   EXPECT_EQ(mp::framePointTimes(f, source), std::vector<float>{0.07f});
   EXPECT_EQ(source, "point-time");
