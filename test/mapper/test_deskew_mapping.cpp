@@ -33,11 +33,12 @@ struct MappedRun
 };
 
 MappedRun
-mapBaseline(const io::NativeDataset& ds, bool deskew)
+mapBaseline(const io::NativeDataset& ds, bool deskew, bool use_imu = true)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
   config.deskew = deskew;
+  config.deskew_use_imu = use_imu;
   mp::Mapper mapper(config, ds.info().extrinsics);
   mp::ScanStack stack(4);
   MappedRun r;
@@ -57,7 +58,7 @@ mapBaseline(const io::NativeDataset& ds, bool deskew)
 TEST(DeskewMapping, RemovesAtLeastHalfOfTheDistortionBlurAndImprovesRpe)
 {
   const auto dir = ppi_test::freshTempDir("deskew", "mini");
-  MappedRun undistorted, raw, deskewed;
+  MappedRun undistorted, raw, deskewed, deskewed_cv;
   {
     auto config = sim::presetConfig("mini");
     config.every_n = 4;
@@ -78,6 +79,7 @@ TEST(DeskewMapping, RemovesAtLeastHalfOfTheDistortionBlurAndImprovesRpe)
     EXPECT_EQ(ds->info().sweep.stamp, io::SweepTiming::Stamp::Start);
     raw = mapBaseline(*ds, false);
     deskewed = mapBaseline(*ds, true);
+    deskewed_cv = mapBaseline(*ds, true, false);  // for the report: no IMU rate
     EXPECT_GE(deskewed.deskewed + 2, ds->size()); // all but the first scans
   }
   std::filesystem::remove_all(dir);
@@ -90,6 +92,9 @@ TEST(DeskewMapping, RemovesAtLeastHalfOfTheDistortionBlurAndImprovesRpe)
             << " cm: " << 100 * removed / added << " % of the added blur removed\n"
             << "baseline RPE/10 m: undistorted " << undistorted.rpe10
             << " m, distorted " << raw.rpe10 << " m, deskewed " << deskewed.rpe10
+            << " m\n"
+            << "deskewed without the IMU rate: plane sigma "
+            << 100 * deskewed_cv.plane_sigma << " cm, RPE/10 m " << deskewed_cv.rpe10
             << " m\n";
   // The distortion must add a blur worth measuring (0.5 m of travel per sweep).
   EXPECT_GT(added, 0.002);
