@@ -52,14 +52,77 @@ constexpr double kMaxPointTime = 1.0; // s
 
 } // namespace
 
+Eigen::Matrix3d
+ImuRotationFit::rotation(double t) const
+{
+  const double s = std::clamp((t - t_mid) / half_span, -1.0, 1.0);
+  const Eigen::Vector3d p = coeffs * Eigen::Vector4d(1.0, s, s * s, s * s * s);
+  return R_scan_imu * R0_inv * expRotation(p) * R_scan_imu.transpose(); // D4
+}
+
+Eigen::Vector3d
+ImuRotationFit::rate(double t) const
+{
+  const double s = std::clamp((t - t_mid) / half_span, -1.0, 1.0);
+  return R_scan_imu * coeffs * Eigen::Vector4d(0.0, 1.0, 2.0 * s, 3.0 * s * s)
+         / half_span;
+}
+
 Eigen::Isometry3d
 sweepPose(const SweepMotion& motion, double t)
 {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   const Eigen::Vector3d phi = motion.angular_velocity * t;
-  T.linear() = expRotation(phi); // D1
   T.translation() = leftJacobian(phi) * motion.linear_velocity * t;
+  if (!motion.imu_rotation) {
+    T.linear() = expRotation(phi); // D1
+    return T;
+  }
+  const ImuRotationFit& f = *motion.imu_rotation;
+  const double lo = f.t_mid - f.half_span, hi = f.t_mid + f.half_span;
+  const double tc = std::clamp(t, lo, hi);
+  T.linear() = f.rotation(tc) * expRotation(motion.angular_velocity * (t - tc));
   return T;
+}
+
+std::optional<ImuRotationFit>
+imuRotationFit(const std::vector<io::ImuSample>& samples,
+               double stamp,
+               double t0,
+               double t1,
+               const Eigen::Matrix3d& R_scan_imu)
+{
+  std::vector<const io::ImuSample*> in;
+  for (const auto& s : samples)
+    if (s.stamp >= stamp + t0 && s.stamp <= stamp + t1
+        && s.orientation.coeffs().allFinite() && s.orientation.norm() > 0.5)
+      in.push_back(&s);
+  if (in.size() < 8 || !(in.back()->stamp - in.front()->stamp >= 0.5 * (t1 - t0)))
+    return std::nullopt;
+  ImuRotationFit f;
+  f.R_scan_imu = R_scan_imu;
+  f.t_mid = 0.5 * (in.front()->stamp + in.back()->stamp) - stamp;
+  f.half_span = 0.5 * (in.back()->stamp - in.front()->stamp);
+  const Eigen::Quaterniond R_ref_inv
+      = in[in.size() / 2]->orientation.normalized().conjugate();
+  const Eigen::Index n = static_cast<Eigen::Index>(in.size());
+  Eigen::MatrixXd A(n, 4), B(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double s = (in[i]->stamp - stamp - f.t_mid) / f.half_span;
+    A.row(i) << 1.0, s, s * s, s * s * s;
+    B.row(i)
+        = logRotation((R_ref_inv * in[i]->orientation.normalized()).toRotationMatrix())
+              .transpose();
+  }
+  const Eigen::MatrixXd C = A.colPivHouseholderQr().solve(B); // 4 x 3
+  if (!C.allFinite())
+    return std::nullopt;
+  f.coeffs = C.transpose();
+  // Exp(p(0))^T: the rotation at the stamp, which D4 takes as the reference.
+  const double s0 = std::clamp(-f.t_mid / f.half_span, -1.0, 1.0);
+  f.R0_inv = expRotation(f.coeffs * Eigen::Vector4d(1.0, s0, s0 * s0, s0 * s0 * s0))
+                 .transpose();
+  return f;
 }
 
 SweepMotion

@@ -28,18 +28,22 @@ Mapper::deskewed(const io::Frame& frame, ScanReport& report) const
   double dt = 0.0;
   if (prior_.lastMotion(delta, dt))
     motion = constantVelocityMotion(delta, dt);
-  // ... and the rotation rate of the IMU over the sweep, widened by half its span on
-  // either side so that the rate averages more samples.
+  // ... and the rotation of the IMU over the sweep (D4's cubic through its samples,
+  // or its mean rate for a slow IMU), the window widened by half the sweep's span on
+  // either side so that the fit averages more samples.
   if (config_.deskew_use_imu && !frame.imu_window.empty()) {
     const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
     const double span = std::max(0.0, double(*hi) - double(*lo));
-    const auto w = imuAngularVelocity(frame.imu_window,
-                                      frame.stamp + *lo - 0.5 * span,
-                                      frame.stamp + *hi + 0.5 * span,
-                                      extrinsics_.T_scan_imu.linear());
-    if (w) {
-      motion.angular_velocity = *w;
+    const double t0 = *lo - 0.5 * span, t1 = *hi + 0.5 * span;
+    const Eigen::Matrix3d& R_si = extrinsics_.T_scan_imu.linear();
+    if (auto fit = imuRotationFit(frame.imu_window, frame.stamp, t0, t1, R_si)) {
+      motion.angular_velocity = fit->rate(0.5 * (*lo + *hi));
+      motion.imu_rotation = fit;
       motion.rotation_source = "imu";
+    } else if (const auto w = imuAngularVelocity(
+                   frame.imu_window, frame.stamp + t0, frame.stamp + t1, R_si)) {
+      motion.angular_velocity = *w;
+      motion.rotation_source = "imu-rate";
     }
   }
   if (motion.rotation_source.empty() && motion.translation_source.empty()) {

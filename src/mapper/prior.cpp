@@ -77,17 +77,18 @@ HeadingOffsetEstimator::HeadingOffsetEstimator(const MapperConfig& config)
 {}
 
 void
-HeadingOffsetEstimator::setOffset(double delta)
+HeadingOffsetEstimator::setOffset(double delta, bool fixed)
 {
   offset_ = wrapAngle(delta);
   known_ = true;
+  fixed_ = fixed;
 }
 
 bool
 HeadingOffsetEstimator::add(const io::GnssFix& fix,
                             const Eigen::Quaterniond& R_world_imu)
 {
-  if (!(fix.stamp > last_stamp_))
+  if (fixed_ || !(fix.stamp > last_stamp_))
     return false;
   last_stamp_ = fix.stamp;
   const double sigma = horizontalSigma(fix);

@@ -20,8 +20,8 @@ headingFromStreams(const io::Dataset& dataset,
                    std::ostream& log)
 {
   if (dataset.info().imu_heading == io::HeadingReference::True) {
-    mapper.setHeadingOffset(0.0);
-    log << "heading offset: 0 (the dataset's IMU gives true heading)\n";
+    mapper.setHeadingOffset(0.0, true);
+    log << "heading offset: 0, not estimated (the dataset's IMU gives true heading)\n";
     return;
   }
   if (dataset.gnss().empty() || dataset.imu().empty())

@@ -9,6 +9,7 @@
 #include <pcl_penalty_icp/eval/map_metrics.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
 #include <pcl_penalty_icp/io/native_dataset_reader.h>
+#include <pcl_penalty_icp/mapper/deskew.h>
 #include <pcl_penalty_icp/mapper/mapper.h>
 #include <pcl_penalty_icp/mapper/scan_stack.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
@@ -32,8 +33,22 @@ struct MappedRun
   std::size_t deskewed = 0; ///< scans the mapper deskewed
 };
 
+/// The motion of the ground truth between scan i and the next (or the previous), as
+/// the twist the constant-velocity deskew would have with perfect registrations.
+mp::SweepMotion
+groundTruthMotion(const io::NativeDataset& ds, std::size_t i)
+{
+  const auto& gt = ds.groundTruth();
+  const std::size_t a = i + 1 < gt.size() ? i : i - 1;
+  return mp::constantVelocityMotion(gt[a].pose.inverse() * gt[a + 1].pose,
+                                    gt[a + 1].stamp - gt[a].stamp);
+}
+
 MappedRun
-mapBaseline(const io::NativeDataset& ds, bool deskew, bool use_imu = true)
+mapBaseline(const io::NativeDataset& ds,
+            bool deskew,
+            bool use_imu = true,
+            bool oracle = false)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
@@ -43,7 +58,14 @@ mapBaseline(const io::NativeDataset& ds, bool deskew, bool use_imu = true)
   mp::ScanStack stack(4);
   MappedRun r;
   for (std::size_t i = 0; i < ds.size(); ++i) {
-    const mp::ScanReport rep = mapper.process(ds.frame(i));
+    io::Frame frame = ds.frame(i);
+    if (oracle) {
+      auto scan = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>(*frame.scan);
+      mp::deskewScan(*scan, frame.point_time, groundTruthMotion(ds, i));
+      frame.scan = scan;
+      frame.point_time.clear();
+    }
+    const mp::ScanReport rep = mapper.process(frame);
     stack.add(mapper);
     r.deskewed += rep.deskew.rfind("point-time", 0) == 0;
   }
@@ -58,7 +80,7 @@ mapBaseline(const io::NativeDataset& ds, bool deskew, bool use_imu = true)
 TEST(DeskewMapping, RemovesAtLeastHalfOfTheDistortionBlurAndImprovesRpe)
 {
   const auto dir = ppi_test::freshTempDir("deskew", "mini");
-  MappedRun undistorted, raw, deskewed, deskewed_cv;
+  MappedRun undistorted, raw, deskewed, deskewed_cv, oracle;
   {
     auto config = sim::presetConfig("mini");
     config.every_n = 4;
@@ -79,8 +101,9 @@ TEST(DeskewMapping, RemovesAtLeastHalfOfTheDistortionBlurAndImprovesRpe)
     EXPECT_EQ(ds->info().sweep.stamp, io::SweepTiming::Stamp::Start);
     raw = mapBaseline(*ds, false);
     deskewed = mapBaseline(*ds, true);
-    deskewed_cv = mapBaseline(*ds, true, false);  // for the report: no IMU rate
-    EXPECT_GE(deskewed.deskewed + 2, ds->size()); // all but the first scans
+    deskewed_cv = mapBaseline(*ds, true, false);   // for the report: no IMU rate
+    oracle = mapBaseline(*ds, false, false, true); // ... and the true motion
+    EXPECT_GE(deskewed.deskewed + 2, ds->size());  // all but the first scans
   }
   std::filesystem::remove_all(dir);
 
@@ -95,7 +118,9 @@ TEST(DeskewMapping, RemovesAtLeastHalfOfTheDistortionBlurAndImprovesRpe)
             << " m\n"
             << "deskewed without the IMU rate: plane sigma "
             << 100 * deskewed_cv.plane_sigma << " cm, RPE/10 m " << deskewed_cv.rpe10
-            << " m\n";
+            << " m\n"
+            << "deskewed with the ground truth's constant velocity: plane sigma "
+            << 100 * oracle.plane_sigma << " cm, RPE/10 m " << oracle.rpe10 << " m\n";
   // The distortion must add a blur worth measuring (0.5 m of travel per sweep).
   EXPECT_GT(added, 0.002);
   EXPECT_GE(removed, 0.5 * added);

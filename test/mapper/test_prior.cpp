@@ -130,3 +130,29 @@ TEST(Prior, FloatFixJumpDoesNotMoveThePriorButRtkIncrementsDo)
 }
 
 } // namespace
+
+TEST(HeadingOffset, FixedOffsetOfATrueHeadingImuIsNeverCorrected)
+{
+  // RTK fixes along +x while the IMU yaw reads 10 deg: a magnetometer offset of 10
+  // deg, which the estimator corrects toward. With the offset fixed (an INS gives
+  // true heading) the same track changes nothing.
+  mp::MapperConfig config;
+  mp::HeadingOffsetEstimator corrected(config), fixed(config);
+  corrected.setOffset(0.0);
+  fixed.setOffset(0.0, true);
+  const Eigen::Quaterniond R(
+      Eigen::AngleAxisd(10.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  io::GnssFix fix;
+  fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
+  bool observed = false;
+  for (int k = 0; k < 200; ++k) {
+    fix.stamp = 0.1 * k;
+    fix.position_enu = Eigen::Vector3d(0.5 * k, 0.0, 0.0); // 5 m/s
+    observed |= corrected.add(fix, R);
+    EXPECT_FALSE(fixed.add(fix, R));
+  }
+  ASSERT_TRUE(observed);
+  EXPECT_GT(corrected.offset(), 5.0 * M_PI / 180.0);
+  EXPECT_EQ(fixed.offset(), 0.0);
+  EXPECT_EQ(fixed.observations(), 0u);
+}

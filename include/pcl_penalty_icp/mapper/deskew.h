@@ -24,6 +24,16 @@
  *
  * with s = +1 counter-clockwise, -1 clockwise, a0 the start azimuth, T the period and
  * r = 0, 1/2, 1 for a stamp at the start, middle or end of the sweep.
+ *
+ * A constant rate misses what shakes the sensor inside a sweep: vibration of a few Hz
+ * (a towed sleigh, a rough trail) turns it by up to a degree in 0.1 s. With an IMU of
+ * enough rate the rotation is taken from its samples instead: a cubic p(t) is fitted
+ * by least squares to their rotation vectors Log(R_ref^T R_world_imu(t_i)) over the
+ * sweep (averaging their white noise), and
+ *
+ *     R_stamp_t = R_si Exp(p(0))^T Exp(p(t)) R_si^T,   R_si = R_scan_imu,         (D4)
+ *
+ * replaces Exp(w t) in D1; the translation stays V(w t) v t.
  */
 #pragma once
 
@@ -41,13 +51,32 @@
 namespace pcl_penalty_icp {
 namespace mapper {
 
-/** \brief The constant twist of D1 and where it came from. */
+/** \brief D4's fit of the IMU rotation inside a sweep: p(t) = C [1, s, s^2, s^3]^T
+ * with s = (t - t_mid) / half_span, t in s from the frame stamp. */
+struct ImuRotationFit
+{
+  Eigen::Matrix<double, 3, 4> coeffs = Eigen::Matrix<double, 3, 4>::Zero();
+  double t_mid = 0.0, half_span = 1.0; ///< s; the fit holds on t_mid +- half_span
+  Eigen::Matrix3d R0_inv = Eigen::Matrix3d::Identity();     ///< Exp(p(0))^T
+  Eigen::Matrix3d R_scan_imu = Eigen::Matrix3d::Identity(); ///< R_si
+
+  /** \brief R_stamp_t of D4 in the scan frame, t clamped to the fitted span. */
+  Eigen::Matrix3d rotation(double t) const;
+  /** \brief dp/dt at t turned into the scan frame (rad/s): the body rate there. */
+  Eigen::Vector3d rate(double t) const;
+};
+
+/** \brief The constant twist of D1 (with D4's rotation when there is one) and where
+ * it came from. */
 struct SweepMotion
 {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero(); ///< rad/s, scan frame
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  ///< m/s, scan frame
-  std::string rotation_source;    ///< "imu", "constant-velocity" or "" (none)
+  std::string rotation_source;    ///< "imu" (D4), "imu-rate", "constant-velocity", ""
   std::string translation_source; ///< "constant-velocity" or "" (none)
+  /// D4: the rotation from the IMU samples, replacing Exp(w t) where it holds (beyond
+  /// its span the rate w continues it).
+  std::optional<ImuRotationFit> imu_rotation;
 };
 
 /** \brief T_stamp_t of D1. */
@@ -71,6 +100,16 @@ imuAngularVelocity(const std::vector<io::ImuSample>& samples,
                    double t0,
                    double t1,
                    const Eigen::Matrix3d& R_scan_imu);
+
+/** \brief D4's cubic through the IMU samples with stamps in [stamp + t0, stamp + t1];
+ * none with fewer than 8 samples or when they span less than half of [t0, t1] (an
+ * IMU too slow to see vibration: imuAngularVelocity's rate is then the better
+ * estimate). */
+std::optional<ImuRotationFit> imuRotationFit(const std::vector<io::ImuSample>& samples,
+                                             double stamp,
+                                             double t0,
+                                             double t1,
+                                             const Eigen::Matrix3d& R_scan_imu);
 
 /** \brief Per-point times of D3 (s from the stamp), one per point of `scan`
  * (non-finite points get 0). Empty when `timing.stamp` is None. */

@@ -162,11 +162,12 @@ public:
   /** \brief Sets the offset before the first frame (e.g. from estimateHeadingOffset()
    * on the whole streams). Without it the offset is estimated online and the raw
    * magnetometer heading is used until heading_estimation_distance of track was seen.
-   */
+   * `fixed` keeps it: no online correction (a true-heading IMU has no offset to
+   * estimate). */
   void
-  setHeadingOffset(double delta)
+  setHeadingOffset(double delta, bool fixed = false)
   {
-    prior_.heading().setOffset(delta);
+    prior_.heading().setOffset(delta, fixed);
   }
 
   std::size_t

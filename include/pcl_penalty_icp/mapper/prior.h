@@ -59,8 +59,9 @@ public:
     return offset_;
   }
   /** \brief Sets a known offset (e.g. estimated beforehand); later observations
-   * still correct it. */
-  void setOffset(double delta);
+   * still correct it unless `fixed` (a true-heading IMU: INS, OXTS), which makes
+   * add() ignore every fix. */
+  void setOffset(double delta, bool fixed = false);
   /** \brief m of forward track used so far. */
   double
   distanceUsed() const
@@ -76,6 +77,7 @@ public:
 private:
   MapperConfig config_;
   bool known_ = false;
+  bool fixed_ = false;
   double offset_ = 0.0;
   double sum_sin_ = 0.0, sum_cos_ = 0.0;
   double distance_used_ = 0.0;
