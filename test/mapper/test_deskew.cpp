@@ -156,6 +156,65 @@ TEST(Deskew, ImuRateFromNoisySamples)
   EXPECT_FALSE(mp::imuAngularVelocity(imu, 49.85, 51.0, R_scan_imu).has_value());
 }
 
+TEST(Deskew, ImuCubicFollowsVibrationThatAConstantRateMisses)
+{
+  // Roll and pitch vibrating at 4 Hz with 0.6 deg amplitude on top of a 30 deg/s turn,
+  // sampled at 100 Hz with the simulator's AHRS white noise (0.15 deg roll/pitch,
+  // 0.3 deg yaw): over a 0.1 s sweep D4's cubic errs by about the noise, less than
+  // half the vibration, and the least-squares constant rate by more than twice that.
+  const double amp = 0.6 * M_PI / 180.0, f = 4.0;
+  const Eigen::Matrix3d R_scan_imu
+      = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  auto R_world_scan = [&](double t) {
+    return Eigen::Matrix3d(
+        Eigen::AngleAxisd(0.5 + 30.0 * M_PI / 180.0 * t, Eigen::Vector3d::UnitZ())
+        * Eigen::AngleAxisd(amp * std::sin(2 * M_PI * f * t + 0.3),
+                            Eigen::Vector3d::UnitY())
+        * Eigen::AngleAxisd(amp * std::cos(2 * M_PI * f * t),
+                            Eigen::Vector3d::UnitX()));
+  };
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<io::ImuSample> imu;
+  const double stamp = 20.0;
+  for (int k = -30; k <= 30; ++k) {
+    const double t = 0.01 * k;
+    const Eigen::Vector3d noise
+        = Eigen::Vector3d(n(rng) * 0.15, n(rng) * 0.15, n(rng) * 0.3) * M_PI / 180.0;
+    io::ImuSample s;
+    s.stamp = stamp + t;
+    s.orientation
+        = Eigen::Quaterniond(R_world_scan(t) * R_scan_imu
+                             * Eigen::AngleAxisd(noise.norm(), noise.normalized()));
+    imu.push_back(s);
+  }
+  // The sweep: t in [0, 0.1] s, the window widened by half of it on either side, as
+  // the mapper does (a narrower one follows faster vibration, but the cubic's noise at
+  // the window's edge, where the stamp lies, then turns the whole scan).
+  const auto fit = mp::imuRotationFit(imu, stamp, -0.05, 0.15, R_scan_imu);
+  ASSERT_TRUE(fit.has_value());
+  const auto rate = mp::imuAngularVelocity(imu, stamp - 0.05, stamp + 0.15, R_scan_imu);
+  ASSERT_TRUE(rate.has_value());
+  mp::SweepMotion cubic, constant;
+  cubic.imu_rotation = fit;
+  cubic.angular_velocity = constant.angular_velocity = *rate;
+  double worst_cubic = 0.0, worst_rate = 0.0;
+  for (double t = 0.0; t <= 0.1001; t += 0.01) {
+    const Eigen::Matrix3d truth = R_world_scan(0.0).transpose() * R_world_scan(t);
+    auto err = [&](const mp::SweepMotion& m) {
+      return Eigen::AngleAxisd(truth.transpose() * mp::sweepPose(m, t).linear())
+          .angle();
+    };
+    worst_cubic = std::max(worst_cubic, err(cubic));
+    worst_rate = std::max(worst_rate, err(constant));
+  }
+  EXPECT_LT(worst_cubic, 0.5 * amp) << worst_cubic * 180 / M_PI << " deg";
+  EXPECT_GT(worst_rate, 2.0 * worst_cubic)
+      << worst_rate * 180 / M_PI << " deg vs " << worst_cubic * 180 / M_PI;
+  // Too few samples for a cubic: none (imuAngularVelocity's rate is used instead).
+  EXPECT_FALSE(mp::imuRotationFit(imu, stamp, 0.0, 0.05, R_scan_imu).has_value());
+}
+
 TEST(Deskew, FramePointTimesPreferTheTimeField)
 {
   io::Frame f;
