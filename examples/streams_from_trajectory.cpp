@@ -35,6 +35,9 @@ main(int argc, char** argv)
   double sigma_h = 0, sigma_v = 0, tau = 0, heading_offset = 17.0;
   double gnss_rate = 5.0, imu_rate = 100.0, outliers = 0.0, dropouts = 0.0;
   double imu_yaw = NAN;
+  std::string sweep = "auto";
+  bool sweep_clockwise = false;
+  double sweep_period = 0.1, sweep_start_deg = 180.0;
   std::vector<double> lever{0.0, 0.0, 0.0};
   std::uint64_t seed = 1;
   bool quiet = false;
@@ -89,6 +92,16 @@ main(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--out", out, "output dataset folder")->required();
   app.add_option("--name", name, "dataset name (default streams_<grade>)");
+  app.add_option("--sweep",
+                 sweep,
+                 "where the stamp lies in a sweep, for deskewing scans without a time "
+                 "field: auto (KITTI's for .bin scans, none for .pcd), none, start, "
+                 "middle or end");
+  app.add_flag("--sweep-clockwise", sweep_clockwise, "the lidar spins clockwise");
+  app.add_option("--sweep-period", sweep_period, "s per revolution")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--sweep-start-azimuth", sweep_start_deg, "deg, where a sweep starts")
+      ->check(CLI::Range(-360.0, 360.0));
   app.add_flag("-q,--quiet", quiet, "no progress output");
   CLI11_PARSE(app, argc, argv);
 
@@ -135,7 +148,13 @@ main(int argc, char** argv)
       throw std::invalid_argument("unknown --imu '" + imu + "' (ins or ahrs)");
     }
     config.imu.rate_hz = imu_rate;
-    const sim::RealSequence seq = sim::openRealSequence(in);
+    sim::RealSequence seq = sim::openRealSequence(in);
+    if (sweep != "auto") {
+      seq.sweep.stamp = pcl_penalty_icp::io::parseSweepStamp(sweep);
+      seq.sweep.clockwise = sweep_clockwise;
+      seq.sweep.period = sweep_period;
+      seq.sweep.start_azimuth = sweep_start_deg * M_PI / 180.0;
+    }
     if (std::isnan(imu_yaw))
       imu_yaw = seq.keyframes_layout ? 90.0 : 0.0;
     config.extrinsics.T_scan_imu.linear()

@@ -85,6 +85,8 @@ openRealSequence(const RealSequenceOptions& o)
   const fs::path scan_dir = keyframes ? root / "clouds" : root;
   for (const auto& p : listFiles(scan_dir, {".bin"}))
     seq.scan_files.push_back(p.string());
+  if (!seq.scan_files.empty())
+    seq.sweep = io::SweepTiming::kitti();
   const auto pcds = listFiles(scan_dir, {".pcd"});
   if (!seq.scan_files.empty() && !pcds.empty())
     throw std::runtime_error(scan_dir.string()

@@ -53,6 +53,7 @@ writeStreamsDataset(const RealSequence& seq,
   c.seed = config.seed;
   c.extrinsics = config.extrinsics;
   c.imu_heading = config.imu.heading;
+  c.sweep = seq.sweep;
   c.gnss = GnssModel::fixes(streams.gnss);
   c.imu = streams.imu;
   c.ground_truth = seq.ground_truth;

@@ -344,3 +344,43 @@ TEST(TrajectoryStreams, ReadsTheSharedNuscenesKeyframes)
                      .norm();
   EXPECT_NEAR(travelled, 91.0, 10.0);
 }
+
+TEST(TrajectoryStreams, KittiBinScansDeclareKittiSweepTimingPcdScansNone)
+{
+  // The same drive as .bin files (KITTI velodyne records) and as PCD keyframes: the
+  // dataset of the .bin scans says KITTI's sweep timing (so the mapper deskews them
+  // from the azimuth), the PCD one says none.
+  const fs::path kf = makeKeyframes("sweep", 4, 4);
+  const fs::path bins = kf / "bins";
+  fs::create_directories(bins);
+  std::ofstream tum(kf / "gt.tum");
+  tum.precision(17);
+  for (std::size_t i = 0; i < 4; ++i) {
+    std::ofstream b(bins / (std::to_string(i) + ".bin"), std::ios::binary);
+    for (int k = 0; k < 20; ++k) {
+      const float v[4] = {5.0f + k, 1.0f, -1.5f, 0.5f};
+      b.write(reinterpret_cast<const char*>(v), sizeof(v));
+    }
+    tum << 0.5 * i << " " << 2.0 * i << " 0 0 0 0 0 1\n";
+  }
+  tum.close();
+  RealSequenceOptions o;
+  o.scans = bins.string();
+  o.trajectory = (kf / "gt.tum").string();
+  o.period = 0.5;
+  const RealSequence bin_seq = openRealSequence(o);
+  EXPECT_EQ(bin_seq.sweep.stamp, io::SweepTiming::Stamp::Middle);
+  writeStreamsDataset(bin_seq, zeroErrorConfig(), (kf / "out_bin").string(), "bin");
+  const auto bin_ds = io::NativeDataset::open((kf / "out_bin").string());
+  EXPECT_EQ(bin_ds->info().sweep.stamp, io::SweepTiming::Stamp::Middle);
+  EXPECT_FALSE(bin_ds->info().sweep.clockwise);
+
+  RealSequenceOptions k;
+  k.scans = kf.string();
+  k.period = 0.5;
+  const RealSequence pcd_seq = openRealSequence(k);
+  writeStreamsDataset(pcd_seq, zeroErrorConfig(), (kf / "out_pcd").string(), "pcd");
+  EXPECT_EQ(io::NativeDataset::open((kf / "out_pcd").string())->info().sweep.stamp,
+            io::SweepTiming::Stamp::None);
+  fs::remove_all(kf);
+}

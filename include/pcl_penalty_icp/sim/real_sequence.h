@@ -22,6 +22,7 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/io/frame.h>
 #include <pcl_penalty_icp/io/trajectory_io.h>
 
 #include <string>
@@ -50,6 +51,10 @@ struct RealSequence
   std::string stamp_source;                  ///< timestamps file or "period P s"
   std::string trajectory_kind;               ///< "TUM", "KITTI poses", "poses folder"
   bool keyframes_layout = false;             ///< scans were clouds/N.pcd + poses/
+  /// How the scans' sweeps were timed, for the dataset's manifest: KITTI's for a
+  /// folder of velodyne .bin files (io::SweepTiming::kitti()), none for PCD files,
+  /// which carry a `t` field or declare nothing (the caller may say otherwise).
+  io::SweepTiming sweep;
 };
 
 /** \brief Reads the scans' list and stamps and the ground truth. Throws
