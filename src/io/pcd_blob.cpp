@@ -64,15 +64,25 @@ blobToScan(const pcl::PCLPointCloud2& blob,
                              + std::to_string(blob.point_step) + " bytes");
   const pcl::PCLPointField* f[5] = {nullptr, nullptr, nullptr, nullptr, nullptr};
   static const char* names[5] = {"x", "y", "z", "intensity", "t"};
+  // Point time fields as drivers name them (the first one present is used), as in
+  // the PointCloud2 conversion: s when floating point, ns when integral (Ouster).
+  static const char* time_names[] = {"t", "time", "timestamp", "offset_time"};
   for (const auto& field : blob.fields) {
     const std::uint64_t size = pcl::getFieldSize(field.datatype);
     if (size == 0 || std::uint64_t{field.offset} + size > blob.point_step)
       throw std::runtime_error(path + ": broken PCD file: field '" + field.name
                                + "' lies outside a point");
-    for (int k = 0; k < 5; ++k)
+    for (int k = 0; k < 4; ++k)
       if (field.name == names[k] && !f[k])
         f[k] = &field;
   }
+  for (const char* name : time_names)
+    for (const auto& field : blob.fields)
+      if (!f[4] && field.name == name)
+        f[4] = &field;
+  const bool integral_time = f[4] && f[4]->datatype != pcl::PCLPointField::FLOAT32
+                             && f[4]->datatype != pcl::PCLPointField::FLOAT64;
+  const double time_scale = integral_time ? 1e-9 : 1.0;
   for (int k = 0; k < 3; ++k)
     if (!f[k])
       throw std::runtime_error(path + ": PCD has no field '" + names[k] + "'");
@@ -97,14 +107,14 @@ blobToScan(const pcl::PCLPointCloud2& blob,
     }
     if (f[4] && !std::isfinite(v[4]))
       throw std::runtime_error(path + ": point " + std::to_string(i)
-                               + " has a non-finite time t");
+                               + " has a non-finite time " + f[4]->name);
     auto& q = scan[i];
     q.x = static_cast<float>(v[0]);
     q.y = static_cast<float>(v[1]);
     q.z = static_cast<float>(v[2]);
     q.intensity = static_cast<float>(v[3]);
     if (f[4])
-      point_time[i] = static_cast<float>(v[4]);
+      point_time[i] = static_cast<float>(v[4] * time_scale);
   }
   scan.width = blob.width;
   scan.height = blob.height;

@@ -5,10 +5,12 @@
 #include <pcl/io/lzf.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace pcl_penalty_icp {
 namespace io {
@@ -74,15 +76,64 @@ interleave(const std::vector<std::uint8_t>& columns,
   }
 }
 
-/// Parses the checked ascii body: `points` lines of one number per value, stored as
-/// float64 (the checker already proved every token is a number and every count).
+/// Stores `v` as a value of type T: integers clamped to T's range (NaN as 0), floats
+/// beyond float32's range as +-inf, so that no conversion is undefined.
+template <typename T>
+void
+store(double v, std::uint8_t* dst)
+{
+  T out;
+  if constexpr (std::is_integral_v<T>) {
+    using L = std::numeric_limits<T>;
+    out = std::isnan(v)                        ? T(0)
+          : v <= static_cast<double>(L::min()) ? L::min()
+          : v >= static_cast<double>(L::max()) ? L::max()
+                                               : static_cast<T>(v);
+  } else if constexpr (std::is_same_v<T, float>) {
+    const double m = std::numeric_limits<float>::max();
+    out = std::isnan(v) ? std::numeric_limits<float>::quiet_NaN()
+          : v > m       ? std::numeric_limits<float>::infinity()
+          : v < -m      ? -std::numeric_limits<float>::infinity()
+                        : static_cast<float>(v);
+  } else {
+    out = v;
+  }
+  std::memcpy(dst, &out, sizeof(T));
+}
+
+void
+storeAs(const PcdField& f, double v, std::uint8_t* dst)
+{
+  const bool s = f.type == 'I';
+  if (f.type == 'F')
+    return f.size == 4 ? store<float>(v, dst) : store<double>(v, dst);
+  switch (f.size) {
+  case 1:
+    return s ? store<std::int8_t>(v, dst) : store<std::uint8_t>(v, dst);
+  case 2:
+    return s ? store<std::int16_t>(v, dst) : store<std::uint16_t>(v, dst);
+  case 4:
+    return s ? store<std::int32_t>(v, dst) : store<std::uint32_t>(v, dst);
+  default:
+    return s ? store<std::int64_t>(v, dst) : store<std::uint64_t>(v, dst);
+  }
+}
+
+/// Parses the checked ascii body: `points` lines of one number per value, each stored
+/// in its field's declared type, point-major as binary data is (the checker already
+/// proved every token is a number and every count).
 void
 parseAscii(const std::string& text,
            const PcdLayout& layout,
-           std::uint64_t values,
            std::vector<std::uint8_t>& data,
            const std::string& path)
 {
+  // Where the k-th value of a point goes, and as what.
+  std::vector<std::pair<const PcdField*, std::uint64_t>> slots;
+  for (const PcdField& f : layout.fields)
+    for (std::uint64_t c = 0; c < f.count; ++c)
+      slots.emplace_back(&f, f.offset + c * f.size);
+  const std::uint64_t values = slots.size();
   std::uint64_t k = 0;
   const std::uint64_t total = layout.points * values;
   const char* p = text.data();
@@ -100,7 +151,8 @@ parseAscii(const std::string& text,
     const auto r = std::from_chars(b, q, v);
     if (r.ec != std::errc() || r.ptr != q || k >= total)
       throw broken(path, "the file changed while it was read");
-    std::memcpy(data.data() + 8 * k, &v, 8);
+    const auto& [field, offset] = slots[k % values];
+    storeAs(*field, v, data.data() + (k / values) * layout.point_size + offset);
     ++k;
     p = q;
   }
@@ -120,18 +172,15 @@ readPcdBody(const std::string& path, const PcdLayout& layout)
   blob.width = static_cast<std::uint32_t>(layout.width);
   blob.height = static_cast<std::uint32_t>(layout.height);
   blob.is_dense = false;
-  const bool ascii = layout.data == "ascii";
-  std::uint64_t values = 0;
   for (const PcdField& f : layout.fields) {
     pcl::PCLPointField pf;
     pf.name = f.name;
-    pf.datatype = ascii ? std::uint8_t{pcl::PCLPointField::FLOAT64} : pclType(f);
+    pf.datatype = pclType(f);
     pf.count = static_cast<std::uint32_t>(f.count);
-    pf.offset = static_cast<std::uint32_t>(ascii ? 8 * values : f.offset);
+    pf.offset = static_cast<std::uint32_t>(f.offset);
     blob.fields.push_back(pf);
-    values += f.count;
   }
-  const std::uint64_t step = ascii ? 8 * values : layout.point_size;
+  const std::uint64_t step = layout.point_size;
   // The layout's caps keep step <= 8 * 2^20 and points * step far from 2^64.
   blob.point_step = static_cast<std::uint32_t>(step);
   blob.row_step = static_cast<std::uint32_t>(std::min<std::uint64_t>(
@@ -165,8 +214,8 @@ readPcdBody(const std::string& path, const PcdLayout& layout)
     in.seekg(static_cast<std::streamoff>(layout.data_offset));
     in.read(text.data(), static_cast<std::streamsize>(text.size()));
     text.resize(static_cast<std::size_t>(in.gcount()));
-    blob.data.assign(static_cast<std::size_t>(layout.points * step), 0);
-    parseAscii(text, layout, values, blob.data, path);
+    blob.data.assign(static_cast<std::size_t>(need), 0);
+    parseAscii(text, layout, blob.data, path);
   }
   return blob;
 }

@@ -56,13 +56,14 @@ PcdLayout checkPcdFile(const std::string& path);
 /** \brief Reads the body of the PCD file `path`, which checkPcdFile accepted as
  * `layout`, into a point-major blob: binary as it is, binary_compressed decompressed
  * (pcl::lzfDecompress) and its field-major columns interleaved, ascii parsed into
- * float64 values (blobToScan converts any type). Throws std::runtime_error naming
- * `path` when the file changed under it or its LZF stream is corrupt. */
+ * each field's declared type (integers clamped to its range). Throws std::runtime_error
+ * naming `path` when the file changed under it or its LZF stream is corrupt. */
 pcl::PCLPointCloud2 readPcdBody(const std::string& path, const PcdLayout& layout);
 
 /** \brief Fills `scan` (x y z, intensity when present, else 0) and `point_time` (the
- * field `t`, empty without it) from a blob, converting any numeric field type. NaN
- * coordinates (PCL's invalid point) are kept; an infinite coordinate, or one beyond
+ * first of the fields `t`, `time`, `timestamp`, `offset_time`: s when floating point,
+ * ns when integral; empty without one) from a blob, converting any numeric field type.
+ * NaN coordinates (PCL's invalid point) are kept; an infinite coordinate, or one beyond
  * `max_abs_coordinate`, throws naming `path` and the point index. */
 void blobToScan(const pcl::PCLPointCloud2& blob,
                 const std::string& path,

@@ -182,3 +182,32 @@ TEST(PcdBodyLzf, CorruptStreamIsRefusedNamingTheFile)
   EXPECT_NE(err.find("LZF"), std::string::npos) << err;
   fs::remove_all(dir);
 }
+
+TEST(PcdBodyTime, TimeFieldsByDriverNamesIntegralOnesInNanoseconds)
+{
+  const fs::path dir = ppi_test::freshTempDir("pcdtime", "t");
+  auto write = [&](const std::string& name,
+                   const std::string& field,
+                   char type,
+                   const std::string& value) {
+    const std::string p = (dir / name).string();
+    std::ofstream(p) << "VERSION 0.7\nFIELDS x y z " << field << "\nSIZE 4 4 4 4\n"
+                     << "TYPE F F F " << type << "\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                     << "POINTS 1\nDATA ascii\n1 2 3 " << value << "\n";
+    return p;
+  };
+  pcl::PointCloud<pcl::PointXYZI> s;
+  std::vector<float> t;
+  loadScanPcd(write("a.pcd", "time", 'F', "0.025"), s, t);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_FLOAT_EQ(t[0], 0.025f);
+  loadScanPcd(write("b.pcd", "t", 'U', "25000000"), s, t); // Ouster: uint32 ns
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_FLOAT_EQ(t[0], 0.025f);
+  loadScanPcd(write("c.pcd", "ring", 'U', "7"), s, t);
+  EXPECT_TRUE(t.empty());
+  // An ascii value beyond its integer type is clamped, not undefined.
+  loadScanPcd(write("d.pcd", "intensity", 'I', "1e12"), s, t);
+  EXPECT_EQ(s[0].intensity, static_cast<float>(2147483647));
+  fs::remove_all(dir);
+}

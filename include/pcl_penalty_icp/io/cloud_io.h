@@ -36,9 +36,10 @@ constexpr double kMaxCloudCoordinate = 1e7;
  * x y z float32 or float64, converted), and the body must hold exactly what the
  * header says (file size for binary, less PCL's zero page padding, the compressed
  * sizes for binary_compressed, checked before anything is allocated, lines and
- * values for ascii). Fields of any
- * numeric type are converted. intensity is read when present (0 otherwise) and `t`
- * fills `point_time` (left empty without it). NaN coordinates are kept (PCL's invalid
+ * values for ascii). Fields of any numeric type are converted. intensity is read
+ * when present (0 otherwise); the first of `t`, `time`, `timestamp` and `offset_time`
+ * fills `point_time` (s from the stamp; an integral field is taken as ns, as Ouster
+ * writes it; left empty without one). NaN coordinates are kept (PCL's invalid
  * point); infinite ones or ones beyond `max_abs_coordinate` are refused. The body is
  * read from the checked header here, not handed to pcl::PCDReader, whose own header
  * parser crashed on files these checks accept.
