@@ -142,7 +142,9 @@ TEST_F(MiniMapping, CutMapPointsLieWithinRmax)
     const auto report = mapper.process(runs_->dataset->frame(i));
     if (i == 0 || !mapper.cutMap().cloud())
       continue;
-    const Eigen::Vector3d sensor = mapper.trajectory().back().pose.translation();
+    // The cut map is in the map frame; the trajectory is in ENU (map + offset).
+    const Eigen::Vector3d sensor
+        = mapper.trajectory().back().pose.translation() - mapper.mapOffset();
     double farthest = 0;
     for (const auto& p : *mapper.cutMap().cloud())
       farthest
