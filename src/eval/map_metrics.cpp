@@ -229,30 +229,23 @@ surfaceDistance(
   return s;
 }
 
-pcl::PointCloud<pcl::PointXYZ>::Ptr
-loadMapCloud(const std::string& path)
+namespace {
+
+/// The map's points as the file holds them: .pcd through the checked reader (a
+/// malformed map is refused naming it, never read by PCL), .ply through PCL's.
+void
+readMapFile(const std::string& path, pcl::PointCloud<pcl::PointXYZ>& all)
 {
   const auto dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   if (ext == ".pcd") {
-    // The checked reader: a malformed map is refused naming it, never read by PCL.
-    pcl::PointCloud<pcl::PointXYZ> all;
     io::loadCloudPcd(path, all);
-    out->reserve(all.size());
-    for (const auto& p : all)
-      if (pcl::isFinite(p))
-        out->push_back(p);
-    out->is_dense = true;
-    return out;
+    return;
   }
-  pcl::PCLPointCloud2 blob;
-  int rc = -1;
-  if (ext == ".ply")
-    rc = pcl::io::loadPLYFile(path, blob);
-  else
+  if (ext != ".ply")
     throw std::runtime_error("loadMapCloud: " + path + ": not a .pcd or .ply file");
-  if (rc < 0)
+  pcl::PCLPointCloud2 blob;
+  if (pcl::io::loadPLYFile(path, blob) < 0)
     throw std::runtime_error("loadMapCloud: cannot read " + path);
   const auto has = [&](const char* f) {
     return std::any_of(blob.fields.begin(),
@@ -261,8 +254,17 @@ loadMapCloud(const std::string& path)
   };
   if (!has("x") || !has("y") || !has("z"))
     throw std::runtime_error("loadMapCloud: " + path + " has no x/y/z fields");
-  pcl::PointCloud<pcl::PointXYZ> all;
   pcl::fromPCLPointCloud2(blob, all);
+}
+
+} // namespace
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+loadMapCloud(const std::string& path)
+{
+  pcl::PointCloud<pcl::PointXYZ> all;
+  readMapFile(path, all);
+  auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   out->reserve(all.size());
   for (const auto& p : all)
     if (pcl::isFinite(p))
