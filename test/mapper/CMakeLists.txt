@@ -3,7 +3,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     # One ctest: the MiniMapping fixture maps mini four times; once is enough.
     ppi_add_test(test_mapper test_mapper.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
     # The checks that need the paper's scale: skidoo and lake, two configurations each.
-    # Issue #12's acceptance figure: deskew on distorted mini removes at least half of
+    # Deskew on distorted mini removes at least half of
     # the blur the distortion adds to the baseline, and baseline RPE improves.
     ppi_add_test(test_deskew_mapping test_deskew_mapping.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_penalty_icp::eval)
     ppi_add_test(test_mapper_large test_mapper_large.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)

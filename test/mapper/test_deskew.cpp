@@ -78,7 +78,7 @@ TEST(Deskew, SweepPoseIsTheExponentialOfTheTwist)
   EXPECT_TRUE(mp::constantVelocityMotion(a, 0.0).translation_source.empty());
 }
 
-// The acceptance check of issue #12: a sweep fired while the lidar moves on an arc,
+// A sweep fired while the lidar moves on an arc,
 // deskewed with the motion, lies on the true surfaces as the undistorted sweep does
 // (range noise off, so both are exact up to float rounding: under 2 mm), while the raw
 // distorted sweep is off by decimetres.

@@ -1,4 +1,4 @@
-// Issue #12's acceptance figure for motion compensation: `mini` (seed 1, one scan in
+// The acceptance figure of motion compensation: `mini` (seed 1, one scan in
 // 4) simulated with and without motion distortion and mapped in baseline mode. The
 // crispness is the plane sigma of the scans stacked at each run's poses (one point in
 // 4 of every scan, as the mapper used it: the same points in the two distorted runs),
