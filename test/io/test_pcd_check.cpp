@@ -169,7 +169,8 @@ TEST_F(PcdCheck, Float64AndIntegerFieldsAreConverted)
 TEST_F(PcdCheck, AbsurdCoordinatesAreRefusedNaNKept)
 {
   const auto huge = file("h.pcd", header(1, "ascii") + "1e30 0 0\n");
-  EXPECT_NE(loadError(huge).find(huge + ": point 0 has x = 1.0000000150474662e+30"), std::string::npos)
+  EXPECT_NE(loadError(huge).find(huge + ": point 0 has x = 1.0000000150474662e+30"),
+            std::string::npos)
       << loadError(huge);
   // A map in UTM coordinates is a valid cloud, not a valid scan.
   const auto utm = file("m.pcd", header(1, "ascii") + "500000 5000000 300\n");
