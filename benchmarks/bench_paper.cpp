@@ -22,6 +22,7 @@
 // (errors.csv: stamp, distance, position error, pitch and roll error per pose).
 // --no-rmax adds a `penalty-nocut` run (r_max = 0, the whole map as target) for the
 // timing comparison of the paper's cut map.
+#include "bench_format.h"
 #include <pcl_penalty_icp/app/sigint_stop.h>
 #include <pcl_penalty_icp/eval/map_metrics.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
@@ -189,17 +190,9 @@ evaluate(const std::string& run_dir,
   }
 }
 
-std::string
-fmt(double v, int prec = 3)
-{
-  if (!std::isfinite(v))
-    return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-
 } // namespace
+
+using ppi_bench::fmt;
 
 int
 main(int argc, char** argv)

@@ -14,6 +14,7 @@
 // Outputs (one set, replaced as a whole: mapper::OutputFolder): bench_real.csv,
 // bench_real.md, real_<sequence>/groundtruth.tum and per run
 // real_<sequence>/<grade>_<mode>/{trajectory.tum,scans.csv,summary.txt,errors.csv}.
+#include "bench_format.h"
 #include "stacked_scans.h"
 
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
@@ -108,17 +109,9 @@ mapAndJudge(const ppi::io::Dataset& dataset,
   return row;
 }
 
-std::string
-fmt(double v, int prec)
-{
-  if (!std::isfinite(v))
-    return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-
 } // namespace
+
+using ppi_bench::fmt;
 
 int
 main(int argc, char** argv)

@@ -1,3 +1,4 @@
+#include "number_text.h"
 #include <pcl_penalty_icp/sim/random.h>
 #include <pcl_penalty_icp/sim/simulation.h>
 
@@ -10,19 +11,13 @@ namespace sim {
 
 namespace {
 
+using detail::num;
+
 const SimulationConfig&
 validated(const SimulationConfig& c)
 {
   c.validate();
   return c;
-}
-
-std::string
-num(double v)
-{
-  std::ostringstream os;
-  os << std::setprecision(12) << v;
-  return os.str();
 }
 
 } // namespace

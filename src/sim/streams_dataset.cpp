@@ -1,3 +1,4 @@
+#include "number_text.h"
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/native_dataset_writer.h>
 #include <pcl_penalty_icp/sim/streams_dataset.h>
@@ -11,17 +12,7 @@ namespace fs = std::filesystem;
 namespace pcl_penalty_icp {
 namespace sim {
 
-namespace {
-
-std::string
-num(double v)
-{
-  std::ostringstream os;
-  os << std::setprecision(12) << v;
-  return os.str();
-}
-
-} // namespace
+using detail::num;
 
 StreamsDatasetSummary
 writeStreamsDataset(const RealSequence& seq,
