@@ -14,6 +14,8 @@ add_library(pcl_penalty_icp_mapper
   local_map.cpp
   cut_map_tree.cpp
   cut_map.cpp
+  target_grid.cpp
+  incremental_cut_map.cpp
   deskew.cpp
   mapper_deskew.cpp
   scan_stack.cpp

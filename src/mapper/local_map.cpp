@@ -1,6 +1,7 @@
 #include "reserve_gently.h"
 
 #include <pcl_penalty_icp/mapper/local_map.h>
+#include <pcl_penalty_icp/omp_exception.h>
 
 #include <algorithm>
 #include <limits>
@@ -9,6 +10,9 @@ namespace pcl_penalty_icp {
 namespace mapper {
 
 namespace {
+
+/// Scan points from which the epsilon test runs on a second thread (~0.2 us each).
+constexpr std::ptrdiff_t kParallelInsert = 4096;
 
 GaussianEstimationParams
 gaussianParamsOf(const MapperConfig& config)
@@ -69,10 +73,26 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
   const auto target_of
       = [this](std::uint32_t t) { return targetKey(xyz_[targets_[t].point()]); };
   std::size_t added = 0;
-  for (const auto& q : points_map) {
-    const Eigen::Vector3f p(q.x, q.y, q.z);
-    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 5.0e4f)
+  new_targets_.clear();
+  // Pass 1, in parallel: the points already covered by the map as it was (most of
+  // them: the map seen again). The map is only read here, so the flags, and the map
+  // that results, do not depend on the thread count.
+  const auto n = static_cast<std::ptrdiff_t>(points_map.size());
+  std::vector<char> covered(n, 0);
+  OmpExceptionGuard guard;
+#pragma omp parallel for schedule(static) if (n >= kParallelInsert)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    guard.run([&] {
+      const Eigen::Vector3f p = points_map[i].getVector3fMap();
+      covered[i] = !p.allFinite() || p.cwiseAbs().maxCoeff() > 5.0e4f
+                   || hasPointWithin(p, eps);
+    });
+  guard.rethrow();
+  // Pass 2, in order: the rest against the map and the points inserted before them.
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (covered[i])
       continue;
+    const Eigen::Vector3f p = points_map[i].getVector3fMap();
     if (hasPointWithin(p, eps))
       continue;
     const auto id = static_cast<std::uint32_t>(xyz_.size());
@@ -89,6 +109,7 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
       targets_.push_back(tp);
       target_voxels_.set(vkey, t, target_of);
       tiles_.add(t, p);
+      new_targets_.push_back(t);
       changes_.add(p);
     }
     next_.push_back(targets_[t].head_);
@@ -123,7 +144,7 @@ LocalMap::memoryBytes() const
   return xyz_.capacity() * sizeof(Eigen::Vector3f)
          + next_.capacity() * sizeof(std::uint32_t) + target_voxels_.memoryBytes()
          + targets_.capacity() * sizeof(TargetPoint) + tiles_.memoryBytes()
-         + changes_.memoryBytes();
+         + changes_.memoryBytes() + new_targets_.capacity() * sizeof(TargetRef);
 }
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr

@@ -37,6 +37,10 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
 , prior_(config_, extrinsics)
 , map_(std::make_unique<LocalMap>(config_))
 , cut_(std::make_unique<CutMap>(config_))
+, incremental_(
+      config_.map_index == MapIndex::Incremental && config_.mode != MapperMode::Prior
+          ? std::make_unique<IncrementalCutMap>(config_, map_->gaussianParams())
+          : nullptr)
 , icp_(std::make_unique<Icp>())
 , anchor_(config_.mode == MapperMode::Prior ? 0.0 : config_.map_anchor_distance)
 {
@@ -100,20 +104,36 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
                      ScanReport& report)
 {
   const Eigen::Vector3d sensor = prior.T_map_scan.translation();
-  if (cut_->update(*map_, sensor)) {
-    report.cut_map_rebuilt = true;
-    icp_->setInputTarget(cut_->cloud());
-    icp_->setTargetSearch(cut_->tree()->batchTree());
+  std::size_t cut_size = 0;
+  if (incremental_) {
+    // The ICP reads the cut map's cloud, search and Gaussians in place.
+    report.cut_map_rebuilt = incremental_->follow(*map_, sensor) > 0;
+    cut_size = incremental_->size();
+    if (!target_set_ && cut_size > 0) {
+      icp_->setInputTarget(incremental_->cloud());
+      icp_->setTargetSearch(incremental_->search());
+      icp_->setTargetGaussians(incremental_->gaussians());
+      target_set_ = true;
+    }
+    if (!(config_.scale > 0.0) && incremental_->planeVariance() > 0.0)
+      icp_->setScale(1.0 / incremental_->planeVariance());
+  } else {
+    if (cut_->update(*map_, sensor)) {
+      report.cut_map_rebuilt = true;
+      icp_->setInputTarget(cut_->cloud());
+      icp_->setTargetSearch(cut_->tree()->batchTree());
+    }
+    icp_->setTargetGaussians(cut_->gaussians());
+    cut_size = cut_->size();
   }
-  icp_->setTargetGaussians(cut_->gaussians());
-  report.points_in_cut_map = cut_->size();
+  report.points_in_cut_map = cut_size;
   auto fail = [&](const std::string& why) {
     report.fallback = true;
     report.fallback_reason = why;
     return prior.T_map_scan;
   };
-  if (cut_->size() < config_.min_correspondences)
-    return fail("cut map has " + std::to_string(cut_->size()) + " points");
+  if (cut_size < config_.min_correspondences)
+    return fail("cut map has " + std::to_string(cut_size) + " points");
 
   const Penalties penalties = penaltiesFor(prior);
   report.penalties = penalties.size();
@@ -264,6 +284,8 @@ Mapper::process(const io::Frame& frame)
     pcl::PointCloud<pcl::PointXYZ> in_map;
     pcl::transformPointCloud(*scan.full, in_map, T.matrix().cast<float>());
     report.points_inserted = map_->insert(in_map);
+    if (incremental_)
+      incremental_->addInserted(*map_, T.translation());
   }
   report.map_size = map_->size();
   report.time_update_ms = msSince(t0);

@@ -56,6 +56,24 @@ costModeName(CostMode mode)
 
 } // namespace
 
+MapIndex
+parseMapIndex(const std::string& name)
+{
+  const std::string n = lower(name);
+  if (n == "incremental")
+    return MapIndex::Incremental;
+  if (n == "rebuild")
+    return MapIndex::Rebuild;
+  throw std::invalid_argument("unknown map index '" + name
+                              + "' (incremental, rebuild)");
+}
+
+std::string
+toString(MapIndex index)
+{
+  return index == MapIndex::Rebuild ? "rebuild" : "incremental";
+}
+
 MapperMode
 parseMapperMode(const std::string& name)
 {
@@ -220,6 +238,10 @@ fields()
     m["r_max"] = field(&MapperConfig::r_max);
     m["target_leaf"] = field(&MapperConfig::target_leaf);
     m["tile_size"] = field(&MapperConfig::tile_size);
+    m["map_index"] = {[](MapperConfig& c, const YAML::Node& n) {
+                        c.map_index = parseMapIndex(n.as<std::string>());
+                      },
+                      [](const MapperConfig& c) { return toString(c.map_index); }};
     m["rebuild_distance"] = field(&MapperConfig::rebuild_distance);
     m["rebuild_max_scans"] = field(&MapperConfig::rebuild_max_scans);
     m["gaussian_k"] = field(&MapperConfig::gaussian_k);

@@ -5,6 +5,11 @@
 #include <pcl/filters/filter.h>
 #include <pcl/filters/voxel_grid.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
 namespace pcl_penalty_icp {
 namespace mapper {
 
@@ -31,6 +36,48 @@ private:
 };
 
 } // namespace
+
+namespace {
+
+/// Spreads the low 21 bits of v to every third bit (Morton code).
+std::uint64_t
+spread(std::uint64_t v)
+{
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+} // namespace
+
+void
+sortByCells(pcl::PointCloud<pcl::PointXYZ>& cloud, double cell)
+{
+  if (cloud.size() < 2 || !(cell > 0.0))
+    return;
+  Eigen::Vector3f lo = cloud[0].getVector3fMap();
+  for (const auto& p : cloud)
+    lo = lo.cwiseMin(p.getVector3fMap());
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f c
+        = (cloud[i].getVector3fMap() - lo) / static_cast<float>(cell);
+    order[i] = {spread(static_cast<std::uint64_t>(c.x()))
+                    | spread(static_cast<std::uint64_t>(c.y())) << 1
+                    | spread(static_cast<std::uint64_t>(c.z())) << 2,
+                static_cast<std::uint32_t>(i)};
+  }
+  std::sort(order.begin(), order.end()); // ties by index: deterministic
+  pcl::PointCloud<pcl::PointXYZ> sorted;
+  sorted.resize(cloud.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    sorted[i] = cloud[order[i].second];
+  cloud.swap(sorted);
+}
 
 FilteredScan
 filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
@@ -62,6 +109,7 @@ filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
     grid.setLeafSize(leaf, leaf, leaf);
     grid.setInputCloud(out.full);
     grid.filter(*out.voxel);
+    sortByCells(*out.voxel, 2.0 * config.icp_max_correspondence_distance);
   }
   return out;
 }

@@ -102,6 +102,24 @@ TargetTiles::gather(const Eigen::Vector3d& centre,
     }
 }
 
+std::uint32_t
+TargetTiles::tileAt(const Eigen::Vector3f& p) const
+{
+  const auto key_of = [this](std::uint32_t t) { return voxelKey(tiles_[t].coord); };
+  return index_.find(voxelKey(voxelCell(p, tile_size_)), key_of);
+}
+
+double
+TargetTiles::distanceTo(std::uint32_t t, const Eigen::Vector3d& centre) const
+{
+  const Eigen::Vector3d bmin = tiles_[t].coord.cast<double>() * tile_size_;
+  const Eigen::Vector3d bmax = bmin + Eigen::Vector3d::Constant(tile_size_);
+  return (bmin - centre)
+      .cwiseMax(centre - bmax)
+      .cwiseMax(Eigen::Vector3d::Zero())
+      .norm();
+}
+
 std::size_t
 TargetTiles::memoryBytes() const
 {

@@ -13,6 +13,8 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
   target_sources(test_mapper_units PRIVATE
     test_local_map.cpp
     test_cut_map_tree.cpp
+    test_target_grid.cpp
+    test_incremental_cut_map.cpp
     test_scan_filter.cpp
     test_prior.cpp
     test_map_anchor.cpp

@@ -131,31 +131,66 @@ TEST_F(MiniMapping, EpsilonInsertionKeepsPointsApart)
   EXPECT_GE(closest, eps * (1.0 - 1e-4));
 }
 
+std::size_t
+report_cut_size(const mp::Mapper& mapper)
+{
+  return mapper.reports().back().points_in_cut_map;
+}
+
 TEST_F(MiniMapping, CutMapPointsLieWithinRmax)
 {
-  mp::MapperConfig config;
-  config.mode = mp::MapperMode::Baseline;
-  config.r_max = 25.0;
-  mp::Mapper mapper(config, runs_->dataset->info().extrinsics);
-  std::size_t checked = 0;
-  for (std::size_t i = 0; i < std::min<std::size_t>(60, runs_->dataset->size()); ++i) {
-    const auto report = mapper.process(runs_->dataset->frame(i));
-    if (i == 0 || !mapper.cutMap().cloud())
-      continue;
-    // The cut map is in the map frame; the trajectory is in ENU (map + offset).
-    const Eigen::Vector3d sensor
-        = mapper.trajectory().back().pose.translation() - mapper.mapOffset();
-    double farthest = 0;
-    for (const auto& p : *mapper.cutMap().cloud())
-      farthest
-          = std::max(farthest, (p.getVector3fMap().cast<double>() - sensor).norm());
-    EXPECT_LE(farthest, config.r_max) << "scan " << i;
-    EXPECT_EQ(report.points_in_cut_map, mapper.cutMap().size());
-    ++checked;
+  for (const mp::MapIndex index : {mp::MapIndex::Rebuild, mp::MapIndex::Incremental}) {
+    SCOPED_TRACE(mp::toString(index));
+    mp::MapperConfig config;
+    config.mode = mp::MapperMode::Baseline;
+    config.r_max = 25.0;
+    config.map_index = index;
+    mp::Mapper mapper(config, runs_->dataset->info().extrinsics);
+    std::size_t checked = 0;
+    for (std::size_t i = 0; i < std::min<std::size_t>(60, runs_->dataset->size());
+         ++i) {
+      const auto report = mapper.process(runs_->dataset->frame(i));
+      if (i == 0)
+        continue;
+      // The cut map is in the map frame; the trajectory is in ENU (map + offset).
+      const Eigen::Vector3d sensor
+          = mapper.trajectory().back().pose.translation() - mapper.mapOffset();
+      double farthest = 0;
+      if (index == mp::MapIndex::Rebuild) {
+        if (!mapper.cutMap().cloud())
+          continue;
+        for (const auto& p : *mapper.cutMap().cloud())
+          farthest
+              = std::max(farthest, (p.getVector3fMap().cast<double>() - sensor).norm());
+        EXPECT_EQ(report.points_in_cut_map, mapper.cutMap().size());
+      } else {
+        // The loaded tiles reach past r_max; what the registration can match (the
+        // search's answers for every loaded point) lies within it.
+        const auto* cut = mapper.incrementalCutMap();
+        ASSERT_NE(cut, nullptr);
+        for (const auto& p : *cut->cloud()) {
+          if (!std::isfinite(p.x))
+            continue;
+          std::size_t nn;
+          float d2;
+          cut->search()->knnSearch(p.data, 1, 1, &nn, &d2);
+          if (nn != mp::TargetGrid::npos)
+            farthest = std::max(
+                farthest,
+                ((*cut->cloud())[nn].getVector3fMap().cast<double>() - sensor).norm());
+        }
+        // The registration's count, before this scan's own points were filed.
+        EXPECT_LE(report.points_in_cut_map, cut->size());
+        EXPECT_GT(report.points_in_cut_map, 0u);
+      }
+      EXPECT_LE(farthest, config.r_max) << "scan " << i;
+      EXPECT_GT(farthest, 0.5 * config.r_max) << "scan " << i;
+      ++checked;
+    }
+    EXPECT_GT(checked, 50u);
+    // The cut is smaller than the map once the platform has moved away.
+    EXPECT_LT(report_cut_size(mapper), mapper.localMap().targetSize());
   }
-  EXPECT_GT(checked, 50u);
-  // The cut is smaller than the map once the platform has moved away.
-  EXPECT_LT(mapper.cutMap().size(), mapper.localMap().targetSize());
 }
 
 TEST_F(MiniMapping, RunMapperWritesOutputsAndStopsCleanly)

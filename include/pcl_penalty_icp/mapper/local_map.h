@@ -72,6 +72,24 @@ public:
     return targets_[ref];
   }
 
+  /** \brief The registration points the last insert() created, in order. */
+  const std::vector<TargetRef>&
+  newTargets() const
+  {
+    return new_targets_;
+  }
+  /** \brief The position of registration point `ref`. */
+  const Eigen::Vector3f&
+  targetPosition(TargetRef ref) const
+  {
+    return xyz_[targets_[ref].point()];
+  }
+  const TargetTiles&
+  tiles() const
+  {
+    return tiles_;
+  }
+
   std::size_t
   size() const
   {
@@ -120,6 +138,7 @@ private:
   std::vector<std::uint32_t> next_;  ///< chain of points in the same target voxel
   VoxelHashMap target_voxels_;       ///< target voxel -> its target point
   std::vector<TargetPoint> targets_;
+  std::vector<TargetRef> new_targets_; ///< created by the last insert()
   TargetTiles tiles_;
   /// Registration points added per change cell (twice the Gaussian radius).
   ChangeCounts changes_;

@@ -19,6 +19,7 @@
 #include <pcl_penalty_icp/io/frame.h>
 #include <pcl_penalty_icp/io/trajectory_io.h>
 #include <pcl_penalty_icp/mapper/cut_map.h>
+#include <pcl_penalty_icp/mapper/incremental_cut_map.h>
 #include <pcl_penalty_icp/mapper/local_map.h>
 #include <pcl_penalty_icp/mapper/map_anchor.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
@@ -140,11 +141,26 @@ public:
   {
     return *map_;
   }
-  /** \brief The cut map used by the last registration (map frame). */
+  /** \brief The cut map used by the last registration (map frame) with
+   * MapIndex::Rebuild. */
   const CutMap&
   cutMap() const
   {
     return *cut_;
+  }
+  /** \brief The cut map with MapIndex::Incremental (null otherwise, and in Prior
+   * mode, which registers nothing). */
+  const IncrementalCutMap*
+  incrementalCutMap() const
+  {
+    return incremental_.get();
+  }
+  /** \brief Bytes allocated by the cut map (its own copies of the points near the
+   * sensor, their search and Gaussians): bounded by r_max, not by the map. */
+  std::size_t
+  cutMapMemoryBytes() const
+  {
+    return incremental_ ? incremental_->memoryBytes() : 0;
   }
 
   /** \brief Magnetometer heading offset delta (rad), R_world_imu = Rz(delta) R_map_imu.
@@ -206,6 +222,8 @@ private:
   Prior prior_;
   std::unique_ptr<LocalMap> map_;
   std::unique_ptr<CutMap> cut_;
+  std::unique_ptr<IncrementalCutMap> incremental_;
+  bool target_set_ = false; ///< the ICP holds the incremental cut map
   std::unique_ptr<Icp> icp_;
   MapAnchor anchor_;
   Eigen::Vector3d map_offset_ = Eigen::Vector3d::Zero();

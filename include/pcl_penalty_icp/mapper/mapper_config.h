@@ -22,6 +22,20 @@ enum class MapperMode {
   Penalty      ///< ICP + GNSS + two attitude points (the paper's method)
 };
 
+/** \brief How the cut map (the registration points near the sensor) is kept. */
+enum class MapIndex {
+  /// IncrementalCutMap: tiles loaded and unloaded as the sensor moves, points and
+  /// Gaussians added as they are inserted; nothing is ever rebuilt.
+  Incremental,
+  /// CutMap: the ball gathered anew with a kd-tree every rebuild_distance (the naive
+  /// index, kept as the peer of bench_mapper).
+  Rebuild
+};
+
+/** \brief "incremental" or "rebuild"; throws std::invalid_argument otherwise. */
+MapIndex parseMapIndex(const std::string& name);
+std::string toString(MapIndex index);
+
 /** \brief "prior", "baseline", "penalty-gnss", "penalty" (case-insensitive); throws
  * std::invalid_argument naming the accepted names otherwise. */
 MapperMode parseMapperMode(const std::string& name);
@@ -55,6 +69,11 @@ struct MapperConfig
   double target_leaf
       = 0.3; ///< m: one registration point (Gaussian) per voxel of this size
   double tile_size = 25.0; ///< m: tiles of the registration points (cut-map gathering)
+  /// The cut map's index. Incremental: the cut map's search is a voxel grid of
+  /// icp_max_correspondence_distance cells, and the Gaussian of a registration point
+  /// is computed when it is inserted; rebuild_distance and rebuild_max_scans then only
+  /// set how often the scale s is re-measured.
+  MapIndex map_index = MapIndex::Incremental;
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
   /// The ball is gathered with radius r_max - rebuild_distance -

@@ -21,7 +21,12 @@ struct FilteredScan
   std::size_t non_finite = 0;                ///< dropped as NaN/inf
 };
 
-/** \brief Filters a scan (null or empty gives empty clouds). */
+/** \brief Reorders `cloud` in Morton order of cells of edge `cell` (m), so that
+ * consecutive neighbour queries of its points read the same map cells. */
+void sortByCells(pcl::PointCloud<pcl::PointXYZ>& cloud, double cell);
+
+/** \brief Filters a scan (the voxel copy sorted by sortByCells, in cells of twice the
+ * ICP's correspondence distance; null or empty gives empty clouds). */
 FilteredScan filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
                         const MapperConfig& config);
 

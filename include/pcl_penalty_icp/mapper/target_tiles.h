@@ -41,6 +41,52 @@ public:
 
   std::size_t memoryBytes() const;
 
+  /** \brief Tiles so far; a tile's index never changes. */
+  std::size_t
+  tileCount() const
+  {
+    return tiles_.size();
+  }
+  double
+  tileSize() const
+  {
+    return tile_size_;
+  }
+  /** \brief The index of the tile holding p, or VoxelHashMap::kNone. */
+  std::uint32_t tileAt(const Eigen::Vector3f& p) const;
+  /** \brief The registration points of tile `t`, in the order they were filed. */
+  const std::vector<TargetRef>&
+  targetsOf(std::uint32_t t) const
+  {
+    return tiles_[t].targets;
+  }
+  /** \brief Distance from `centre` to the box of tile `t`. */
+  double distanceTo(std::uint32_t t, const Eigen::Vector3d& centre) const;
+  /** \brief Calls f(tile index) for every tile whose box lies within `radius` of
+   * `centre` (radius <= 0: every tile), in a fixed order. */
+  template <typename F>
+  void
+  forEachTileWithin(const Eigen::Vector3d& centre, double radius, const F& f) const
+  {
+    if (radius <= 0.0) {
+      for (std::uint32_t t = 0; t < tiles_.size(); ++t)
+        f(t);
+      return;
+    }
+    const Eigen::Vector3f c = centre.cast<float>();
+    const Eigen::Vector3f r = Eigen::Vector3f::Constant(static_cast<float>(radius));
+    const Eigen::Vector3i lo = min_.cwiseMax(voxelCell(c - r, tile_size_));
+    const Eigen::Vector3i hi = max_.cwiseMin(voxelCell(c + r, tile_size_));
+    const auto key_of = [this](std::uint32_t t) { return voxelKey(tiles_[t].coord); };
+    for (int ix = lo.x(); ix <= hi.x(); ++ix)
+      for (int iy = lo.y(); iy <= hi.y(); ++iy)
+        for (int iz = lo.z(); iz <= hi.z(); ++iz) {
+          const std::uint32_t t = index_.find(voxelKey(ix, iy, iz), key_of);
+          if (t != VoxelHashMap::kNone && distanceTo(t, centre) <= radius)
+            f(t);
+        }
+  }
+
 private:
   struct Tile
   {

@@ -80,6 +80,42 @@ public:
       }
     }
   }
+  /** \brief Removes `key`; returns its value, or kNone when absent. Backward-shift
+   * deletion: the entries after it in its probe run move up, so lookups never need a
+   * tombstone and the table never degrades. */
+  template <typename KeyOf>
+  std::uint32_t
+  erase(std::uint64_t key, const KeyOf& key_of)
+  {
+    if (slots_.empty())
+      return kNone;
+    const std::uint32_t tag = tagOf(key);
+    std::size_t i = tag >> shift_;
+    for (;; i = (i + 1) & mask_) {
+      const std::uint64_t s = slots_[i];
+      if (s == kEmptySlot)
+        return kNone;
+      if (static_cast<std::uint32_t>(s >> 32) == tag
+          && key_of(static_cast<std::uint32_t>(s)) == key)
+        break;
+    }
+    const auto value = static_cast<std::uint32_t>(slots_[i]);
+    // Move up every later entry of the run whose home slot is not in (hole, j].
+    for (std::size_t j = (i + 1) & mask_;; j = (j + 1) & mask_) {
+      const std::uint64_t s = slots_[j];
+      if (s == kEmptySlot)
+        break;
+      const std::size_t home = static_cast<std::uint32_t>(s >> 32) >> shift_;
+      const bool stays = i <= j ? (i < home && home <= j) : (i < home || home <= j);
+      if (!stays) {
+        slots_[i] = s;
+        i = j;
+      }
+    }
+    slots_[i] = kEmptySlot;
+    --size_;
+    return value;
+  }
   std::size_t
   size() const
   {

@@ -1,0 +1,139 @@
+/**
+ * \file incremental_cut_map.h
+ * \brief The cut map kept up to date one change at a time (Babin et al., FSR 2019,
+ *        section 3.3, step 3 without rebuilds): the registration points of the map's
+ *        tiles near the sensor, their neighbour search (TargetGrid) and Gaussians,
+ *        which the ICP reads in place.
+ */
+#pragma once
+
+#include <pcl_penalty_icp/mapper/local_map.h>
+#include <pcl_penalty_icp/mapper/mapper_config.h>
+#include <pcl_penalty_icp/mapper/target_grid.h>
+#include <pcl_penalty_icp/target_gaussians.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+/** \brief The registration points of the loaded tiles, in slots of one cloud with one
+ * Gaussian per slot and a TargetGrid over the live slots.
+ *
+ * - Tiles: a tile is loaded once its box comes within r_max + the Gaussian radius of
+ *   the sensor and unloaded once it is farther than that plus one tile (so a sensor
+ *   moving along a tile border does not load and unload it at every scan). Loading
+ *   and unloading cost the tile's own points; nothing else is touched.
+ * - Slots: a freed slot (NaN point, invalid Gaussian) is reused by the next point, so
+ *   the cloud, the Gaussians and the grid stay the size of the loaded tiles. The ICP
+ *   keeps pointers to all three (setInputTarget, setTargetSearch, setTargetGaussians
+ *   once) and reads them in place.
+ * - Gaussians (eq. 3) are computed where points are inserted: a new registration
+ *   point gets its Gaussian from its k nearest within the Gaussian radius at once, and
+ *   each older non-final neighbour it lands in the neighbourhood of counts it; once
+ *   the points counted reach a quarter of those its Gaussian was computed from, it is
+ *   recomputed (a Gaussian from k points is final). A Gaussian whose ball reaches an
+ *   unloaded tile is recomputed when that tile loads.
+ * - Cut: the grid answers only within r_max - fallback_max_translation of the prior
+ *   (TargetGrid::setBall), so every target used lies within r_max of the final pose.
+ * r_max <= 0: every tile is loaded and the ball is off (no cut). */
+class IncrementalCutMap
+{
+public:
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+  IncrementalCutMap(const MapperConfig& config, const GaussianEstimationParams& params);
+
+  /** \brief Loads and unloads tiles for a sensor (prior) at `sensor` and sets the
+   * search ball; returns how many tiles it loaded or unloaded. */
+  std::size_t follow(LocalMap& map, const Eigen::Vector3d& sensor);
+
+  /** \brief Files the registration points the last map.insert() created (those in
+   * loaded tiles, and in new tiles near `sensor`) and updates the Gaussians. */
+  void addInserted(LocalMap& map, const Eigen::Vector3d& sensor);
+
+  const Cloud::Ptr&
+  cloud() const
+  {
+    return cloud_;
+  }
+  const TargetGrid::Ptr&
+  search() const
+  {
+    return grid_;
+  }
+  const PointGaussiansPtr&
+  gaussians() const
+  {
+    return gaussians_;
+  }
+  /** \brief Registration points loaded (live slots). */
+  std::size_t
+  size() const
+  {
+    return grid_->size();
+  }
+  /** \brief The map's squared plane thickness (medianPlaneVariance) over a sample of
+   * the loaded Gaussians, recomputed each time the sensor moved rebuild_distance. */
+  double
+  planeVariance() const
+  {
+    return plane_variance_;
+  }
+  std::size_t
+  tilesLoaded() const
+  {
+    return loaded_list_.size();
+  }
+  std::size_t memoryBytes() const;
+
+private:
+  static constexpr std::uint32_t kNoSlot = 0xffffffffu;
+  void load(LocalMap& map, std::uint32_t tile, std::vector<std::uint32_t>& todo);
+  void unload(LocalMap& map, std::uint32_t tile);
+  std::uint32_t addSlot(TargetRef ref, const Eigen::Vector3f& p);
+  bool
+  isLoaded(std::uint32_t tile) const
+  {
+    return tile < loaded_.size() && loaded_[tile];
+  }
+  /** \brief True when every tile the Gaussian ball of p reaches is loaded (or empty).
+   */
+  bool complete(const LocalMap& map, const Eigen::Vector3f& p) const;
+  /** \brief (Re)computes the Gaussians of `slots`; with `neighbours`, also returns
+   * each one's neighbour slots (k per slot, kNoSlot past those found). */
+  void compute(LocalMap& map,
+               const std::vector<std::uint32_t>& slots,
+               std::vector<std::uint32_t>* neighbours);
+  void updateScale(const Eigen::Vector3d& sensor);
+
+  double load_radius_;   ///< <= 0: every tile
+  double unload_radius_; ///< <= 0: never
+  double ball_radius_;   ///< <= 0: no ball
+  double scale_distance_;
+  int scale_scans_;
+  int scans_since_scale_ = 0;
+  GaussianEstimationParams params_;
+  Cloud::Ptr cloud_;
+  PointGaussiansPtr gaussians_;
+  TargetGrid::Ptr grid_;
+  float gaussian_reach_;               ///< m: the Gaussian radius
+  std::vector<TargetRef> slot_ref_;    ///< slot -> registration point
+  std::vector<std::uint32_t> slot_of_; ///< registration point -> slot (kNoSlot)
+  std::vector<std::uint32_t> free_;    ///< free slots, reused last-freed first
+  std::vector<char> loaded_;           ///< per tile
+  std::vector<std::uint32_t> loaded_list_;
+  std::vector<std::uint32_t> incomplete_; ///< slots whose Gaussian ball is cut
+  double plane_variance_ = 0.0;
+  bool have_scale_ = false;
+  Eigen::Vector3d scale_centre_ = Eigen::Vector3d::Zero();
+};
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

@@ -1,0 +1,377 @@
+#include <pcl_penalty_icp/mapper/target_grid.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+namespace {
+
+/** \brief The k best candidates so far, closest first; a later candidate at an equal
+ * distance goes after the earlier ones. */
+struct KBest
+{
+  int k;
+  float limit; ///< squared reach: candidates farther are ignored
+  std::size_t* index;
+  float* d2;
+  int count = 0;
+
+  float
+  worst() const
+  {
+    return count < k ? limit : d2[k - 1];
+  }
+  void
+  offer(std::uint32_t i, float d)
+  {
+    int pos;
+    if (count < k)
+      pos = count++;
+    else if (d < d2[k - 1])
+      pos = k - 1;
+    else
+      return;
+    while (pos > 0 && d2[pos - 1] > d) {
+      d2[pos] = d2[pos - 1];
+      index[pos] = index[pos - 1];
+      --pos;
+    }
+    d2[pos] = d;
+    index[pos] = i;
+  }
+};
+
+Eigen::Vector3i
+cellOf(const Eigen::Vector3f& p, float inv_cell)
+{
+  return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inv_cell)),
+                         static_cast<int>(std::floor(p.y() * inv_cell)),
+                         static_cast<int>(std::floor(p.z() * inv_cell)));
+}
+
+} // namespace
+
+TargetGrid::TargetGrid(const CloudConstPtr& cloud, double cell_size, double reach)
+: cloud_(cloud)
+, cell_size_(cell_size)
+, inv_cell_(static_cast<float>(1.0 / cell_size))
+, reach_(reach)
+{
+  if (!(cell_size > 0.0) || !std::isfinite(cell_size) || !(reach > 0.0)
+      || !std::isfinite(reach))
+    throw std::invalid_argument("TargetGrid: cell size and reach must be positive");
+}
+
+std::size_t
+TargetGrid::home(std::uint64_t key) const
+{
+  // splitmix64 finaliser
+  key ^= key >> 30;
+  key *= 0xbf58476d1ce4e5b9ULL;
+  key ^= key >> 27;
+  key *= 0x94d049bb133111ebULL;
+  key ^= key >> 31;
+  return static_cast<std::size_t>(key) & (slots_.size() - 1);
+}
+
+std::uint32_t
+TargetGrid::findCell(std::uint64_t key) const
+{
+  if (slots_.empty())
+    return VoxelHashMap::kNone;
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = home(key);; i = (i + 1) & mask) {
+    if (slots_[i].key == key)
+      return slots_[i].cell;
+    if (slots_[i].key == kEmptyKey)
+      return VoxelHashMap::kNone;
+  }
+}
+
+void
+TargetGrid::addCell(std::uint64_t key, std::uint32_t cell)
+{
+  if (2 * (cells_used_ + 1) > slots_.size()) {
+    std::vector<Slot> old(slots_.empty() ? 1024 : 2 * slots_.size(),
+                          Slot{kEmptyKey, 0});
+    old.swap(slots_);
+    cells_used_ = 0;
+    for (const Slot& s : old)
+      if (s.key != kEmptyKey)
+        addCell(s.key, s.cell);
+  }
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t i = home(key);
+  while (slots_[i].key != kEmptyKey)
+    i = (i + 1) & mask;
+  slots_[i] = Slot{key, cell};
+  ++cells_used_;
+}
+
+void
+TargetGrid::eraseCell(std::uint64_t key)
+{
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t i = home(key);
+  while (slots_[i].key != key) {
+    if (slots_[i].key == kEmptyKey)
+      return;
+    i = (i + 1) & mask;
+  }
+  // Backward-shift deletion: later entries of the run whose home is not in (i, j]
+  // move into the hole, so no tombstones are needed.
+  for (std::size_t j = (i + 1) & mask; slots_[j].key != kEmptyKey; j = (j + 1) & mask) {
+    const std::size_t h = home(slots_[j].key);
+    const bool stays = i <= j ? (i < h && h <= j) : (i < h || h <= j);
+    if (!stays) {
+      slots_[i] = slots_[j];
+      i = j;
+    }
+  }
+  slots_[i].key = kEmptyKey;
+  --cells_used_;
+}
+
+const TargetGrid::Cell*
+TargetGrid::cellAt(const Eigen::Vector3i& c) const
+{
+  const std::uint32_t v = findCell(voxelKey(c));
+  return v == VoxelHashMap::kNone ? nullptr : &cells_[v];
+}
+
+void
+TargetGrid::insert(std::uint32_t index, const Eigen::Vector3f& p)
+{
+  const Eigen::Vector3i c = cellOf(p, inv_cell_);
+  const std::uint64_t key = voxelKey(c);
+  std::uint32_t v = findCell(key);
+  if (v == VoxelHashMap::kNone) {
+    if (!free_cells_.empty()) {
+      v = free_cells_.back();
+      free_cells_.pop_back();
+      cells_[v].coord = c;
+    } else {
+      v = static_cast<std::uint32_t>(cells_.size());
+      cells_.push_back(Cell{c, {}});
+    }
+    addCell(key, v);
+  }
+  cells_[v].entries.push_back(Entry{p.x(), p.y(), p.z(), index});
+  ++size_;
+}
+
+bool
+TargetGrid::erase(std::uint32_t index, const Eigen::Vector3f& p)
+{
+  const std::uint64_t key = voxelKey(cellOf(p, inv_cell_));
+  const std::uint32_t v = findCell(key);
+  if (v == VoxelHashMap::kNone)
+    return false;
+  auto& entries = cells_[v].entries;
+  // Erase keeps the order of the others (answers tie-break on it).
+  const auto it = std::find_if(
+      entries.begin(), entries.end(), [&](const Entry& e) { return e.index == index; });
+  if (it == entries.end())
+    return false;
+  entries.erase(it);
+  --size_;
+  if (entries.empty()) {
+    std::vector<Entry>().swap(entries); // an emptied cell holds no memory
+    eraseCell(key);
+    free_cells_.push_back(v);
+  }
+  return true;
+}
+
+std::size_t
+TargetGrid::memoryBytes() const
+{
+  std::size_t b = slots_.capacity() * sizeof(Slot) + cells_.capacity() * sizeof(Cell)
+                  + free_cells_.capacity() * sizeof(std::uint32_t);
+  for (const Cell& c : cells_)
+    b += c.entries.capacity() * sizeof(Entry);
+  return b;
+}
+
+void
+TargetGrid::knn(const Eigen::Vector3f& q,
+                int k,
+                float reach,
+                bool in_ball,
+                std::size_t* indices,
+                float* sqr_distances) const
+{
+  std::fill(indices, indices + k, npos);
+  std::fill(sqr_distances, sqr_distances + k, std::numeric_limits<float>::infinity());
+  if (k <= 0 || !q.allFinite() || size_ == 0)
+    return;
+  KBest best{k, reach * reach, indices, sqr_distances};
+  const auto scan = [&](const Cell& cell) {
+    for (const Entry& e : cell.entries) {
+      const float dx = e.x - q.x(), dy = e.y - q.y(), dz = e.z - q.z();
+      const float d = dx * dx + dy * dy + dz * dz;
+      if (d <= best.limit && !(in_ball && outsideBall(e)))
+        best.offer(e.index, d);
+    }
+  };
+  const Eigen::Vector3i own = cellOf(q, inv_cell_);
+  if (const Cell* c = cellAt(own))
+    scan(*c);
+  const Eigen::Vector3f r = Eigen::Vector3f::Constant(reach);
+  const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
+  const Eigen::Vector3i hi = cellOf(q + r, inv_cell_);
+  const float cs = static_cast<float>(cell_size_);
+  for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+    const float bx = ix * cs;
+    const float dx = std::max({0.f, bx - q.x(), q.x() - (bx + cs)});
+    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
+      const float by = iy * cs;
+      const float dy = std::max({0.f, by - q.y(), q.y() - (by + cs)});
+      const float dxy = dx * dx + dy * dy;
+      if (dxy > best.worst())
+        continue;
+      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
+        if (ix == own.x() && iy == own.y() && iz == own.z())
+          continue;
+        const float bz = iz * cs;
+        const float dz = std::max({0.f, bz - q.z(), q.z() - (bz + cs)});
+        if (dxy + dz * dz > best.worst())
+          continue;
+        if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
+          scan(*c);
+      }
+    }
+  }
+}
+
+bool
+TargetGrid::nearest(const Eigen::Vector3f& q,
+                    float reach,
+                    std::size_t& index,
+                    float& sqr_distance) const
+{
+  // k = 1 without branches in the scan of a cell (the ICP's correspondences): a strict
+  // < keeps the first filed of equally near points, as KBest does.
+  float best = reach * reach;
+  std::uint32_t best_index = kNoIndex;
+  const auto scan = [&](const Cell& cell) {
+    for (const Entry& e : cell.entries) {
+      const float dx = e.x - q.x(), dy = e.y - q.y(), dz = e.z - q.z();
+      const float d = dx * dx + dy * dy + dz * dz;
+      const bool closer = d < best || (d == best && best_index == kNoIndex);
+      best = closer ? d : best;
+      best_index = closer ? e.index : best_index;
+    }
+  };
+  const Eigen::Vector3i own = cellOf(q, inv_cell_);
+  if (const Cell* c = cellAt(own))
+    scan(*c);
+  const Eigen::Vector3f r = Eigen::Vector3f::Constant(reach);
+  const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
+  const Eigen::Vector3i hi = cellOf(q + r, inv_cell_);
+  const float cs = static_cast<float>(cell_size_);
+  for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+    const float bx = ix * cs;
+    const float dx = std::max({0.f, bx - q.x(), q.x() - (bx + cs)});
+    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
+      const float by = iy * cs;
+      const float dy = std::max({0.f, by - q.y(), q.y() - (by + cs)});
+      const float dxy = dx * dx + dy * dy;
+      if (dxy > best)
+        continue;
+      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
+        if (ix == own.x() && iy == own.y() && iz == own.z())
+          continue;
+        const float bz = iz * cs;
+        const float dz = std::max({0.f, bz - q.z(), q.z() - (bz + cs)});
+        if (dxy + dz * dz > best)
+          continue;
+        if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
+          scan(*c);
+      }
+    }
+  }
+  if (best_index == kNoIndex)
+    return false;
+  index = best_index;
+  sqr_distance = best;
+  return true;
+}
+
+void
+TargetGrid::knnSearch(const float* xyz,
+                      std::size_t n,
+                      int k,
+                      std::size_t* indices,
+                      float* sqr_distances) const
+{
+  const auto reach = static_cast<float>(reach_);
+  if (k == 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3f q(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      indices[i] = npos;
+      sqr_distances[i] = std::numeric_limits<float>::infinity();
+      if (!q.allFinite() || !nearest(q, reach, indices[i], sqr_distances[i]))
+        continue;
+      // Rarely the nearest lies outside the ball: search again honouring it.
+      const pcl::PointXYZ& p = (*cloud_)[indices[i]];
+      if (ball_sqr_radius_ >= 0.f
+          && (p.getVector3fMap() - ball_centre_).squaredNorm() > ball_sqr_radius_)
+        knn(q, 1, reach, true, indices + i, sqr_distances + i);
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    knn(Eigen::Vector3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]),
+        k,
+        reach,
+        true,
+        indices + i * k,
+        sqr_distances + i * k);
+}
+
+int
+TargetGrid::radiusSearch(const pcl::PointXYZ& point,
+                         float sqr_radius,
+                         unsigned int max_nn,
+                         bool sorted,
+                         pcl::Indices& indices,
+                         std::vector<float>& sqr_distances) const
+{
+  indices.clear();
+  sqr_distances.clear();
+  const Eigen::Vector3f q(point.x, point.y, point.z);
+  if (!q.allFinite() || !(sqr_radius >= 0.f) || !std::isfinite(sqr_radius))
+    return 0;
+  const Eigen::Vector3f r = Eigen::Vector3f::Constant(std::sqrt(sqr_radius));
+  const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
+  const Eigen::Vector3i hi = cellOf(q + r, inv_cell_);
+  std::vector<std::pair<float, std::uint32_t>> found;
+  for (int ix = lo.x(); ix <= hi.x(); ++ix)
+    for (int iy = lo.y(); iy <= hi.y(); ++iy)
+      for (int iz = lo.z(); iz <= hi.z(); ++iz)
+        if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
+          for (const Entry& e : c->entries) {
+            const float d = (Eigen::Vector3f(e.x, e.y, e.z) - q).squaredNorm();
+            if (d <= sqr_radius && !outsideBall(e))
+              found.emplace_back(d, e.index);
+          }
+  if (sorted || (max_nn > 0 && found.size() > max_nn))
+    std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+      return a.first < b.first;
+    });
+  if (max_nn > 0 && found.size() > max_nn)
+    found.resize(max_nn);
+  for (const auto& [d, i] : found) {
+    indices.push_back(static_cast<pcl::index_t>(i));
+    sqr_distances.push_back(d);
+  }
+  return static_cast<int>(indices.size());
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp

@@ -1,0 +1,218 @@
+// IncrementalCutMap: the loaded tiles follow the sensor, slots hold exactly the
+// registration points of the loaded tiles, and the Gaussians computed at insertion
+// match ones computed from scratch over the whole map.
+#include <pcl_penalty_icp/mapper/incremental_cut_map.h>
+
+#include <pcl/common/centroid.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace mp = pcl_penalty_icp::mapper;
+namespace ppi = pcl_penalty_icp;
+
+namespace {
+
+mp::MapperConfig
+smallConfig()
+{
+  mp::MapperConfig c;
+  c.r_max = 30.0;
+  c.tile_size = 10.0;
+  c.target_leaf = 0.3;
+  c.gaussian_k = 12;
+  c.gaussian_radius = 1.0;
+  return c;
+}
+
+ppi::GaussianEstimationParams
+paramsOf(const mp::MapperConfig& c)
+{
+  ppi::GaussianEstimationParams p;
+  p.k_neighbours = c.gaussian_k;
+  p.radius = c.gaussian_radius;
+  p.min_neighbours = c.gaussian_min_neighbours;
+  return p;
+}
+
+// A gently tilted plane sampled on the target voxels' centres over [x0, x1) x [y0, y1).
+pcl::PointCloud<pcl::PointXYZ>
+patch(float x0, float x1, float y0, float y1, float step = 0.3f)
+{
+  pcl::PointCloud<pcl::PointXYZ> out;
+  for (float x = x0 + 0.15f; x < x1; x += step)
+    for (float y = y0 + 0.15f; y < y1; y += step)
+      out.push_back(pcl::PointXYZ(x, y, 0.02f * x + 0.15f));
+  return out;
+}
+
+// The Gaussian of target `ref` from its k nearest map targets within the radius.
+ppi::PointGaussian
+fromScratch(const mp::LocalMap& map, mp::TargetRef ref, const mp::MapperConfig& c)
+{
+  const Eigen::Vector3f p = map.targetPosition(ref);
+  std::vector<std::pair<float, mp::TargetRef>> all;
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t) {
+    const float d = (map.targetPosition(t) - p).squaredNorm();
+    if (d <= c.gaussian_radius * c.gaussian_radius)
+      all.emplace_back(d, t);
+  }
+  std::sort(all.begin(), all.end());
+  if (all.size() > static_cast<std::size_t>(c.gaussian_k))
+    all.resize(c.gaussian_k);
+  if (all.size() < static_cast<std::size_t>(c.gaussian_min_neighbours))
+    return ppi::PointGaussian();
+  pcl::PointCloud<pcl::PointXYZ> nb;
+  for (const auto& [d, t] : all)
+    nb.push_back(pcl::PointXYZ(map.targetPosition(t).x(),
+                               map.targetPosition(t).y(),
+                               map.targetPosition(t).z()));
+  Eigen::Matrix3d cov;
+  Eigen::Vector4d mean;
+  pcl::computeMeanAndCovarianceMatrix(nb, cov, mean);
+  return ppi::gaussianFromCovariance(cov, paramsOf(c));
+}
+
+// Every live slot is filed in the grid at its point; free slots hold no Gaussian.
+std::size_t
+checkSlots(const mp::IncrementalCutMap& cut)
+{
+  std::size_t live = 0;
+  std::map<mp::TargetRef, int> seen;
+  for (std::size_t s = 0; s < cut.cloud()->size(); ++s) {
+    const Eigen::Vector3f p = (*cut.cloud())[s].getVector3fMap();
+    if (!p.allFinite()) {
+      EXPECT_FALSE((*cut.gaussians())[s].valid);
+      continue;
+    }
+    ++live;
+    // the slot's point is a map target (the grid finds it at distance 0)
+    std::size_t nn;
+    float d2;
+    cut.search()->knnSearchWithin(p, 1, 0.01f, &nn, &d2);
+    EXPECT_EQ(nn, s);
+  }
+  EXPECT_EQ(live, cut.size());
+  return live;
+}
+
+TEST(IncrementalCutMap, GaussiansAtInsertionMatchFromScratch)
+{
+  const mp::MapperConfig c = smallConfig();
+  mp::LocalMap map(c);
+  mp::IncrementalCutMap cut(c, paramsOf(c));
+  const Eigen::Vector3d sensor(0, 0, 0);
+  cut.follow(map, sensor);
+  map.insert(patch(-8.f, 8.f, -8.f, 8.f));
+  cut.addInserted(map, sensor);
+  ASSERT_EQ(cut.size(), map.targetSize());
+  checkSlots(cut);
+  std::size_t compared = 0;
+  for (std::size_t s = 0; s < cut.cloud()->size(); ++s) {
+    const ppi::PointGaussian& g = (*cut.gaussians())[s];
+    ASSERT_TRUE(g.valid);
+    // the plane's normal
+    EXPECT_GT(
+        std::abs(g.eigenvectors.col(0).dot(Eigen::Vector3f(-0.02f, 0, 1).normalized())),
+        0.999f);
+    compared += 1;
+  }
+  // Against a Gaussian from scratch: same neighbourhood, same covariance (up to the
+  // 16-bit storage of the eigenvectors).
+  for (mp::TargetRef t = 0; t < map.targetSize(); t += 37) {
+    const ppi::PointGaussian want = fromScratch(map, t, c);
+    const ppi::PointGaussian got = map.target(t).gaussian();
+    ASSERT_TRUE(want.valid && got.valid);
+    EXPECT_LT((got.covariance() - want.covariance()).norm(),
+              1e-3 * want.covariance().norm() + 1e-6);
+  }
+  EXPECT_GT(compared, 2000u);
+}
+
+TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
+{
+  const mp::MapperConfig c = smallConfig();
+  mp::LocalMap map(c);
+  mp::IncrementalCutMap cut(c, paramsOf(c));
+  const Eigen::Vector3d sensor(0, 0, 0);
+  cut.follow(map, sensor);
+  // Every second row first: 6-11 neighbours within 1 m, not final (k = 12).
+  map.insert(patch(-4.f, 4.f, -4.f, 4.f, 0.6f));
+  cut.addInserted(map, sensor);
+  std::size_t not_final = 0;
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t)
+    not_final += !map.target(t).final();
+  EXPECT_GT(not_final, map.targetSize() / 2);
+  // Then the rest: each old Gaussian gains at least a quarter of its neighbours and is
+  // recomputed, from the full neighbourhood now.
+  map.insert(patch(-4.f, 4.f, -4.f, 4.f));
+  cut.addInserted(map, sensor);
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t) {
+    const Eigen::Vector3f p = map.targetPosition(t);
+    if (p.head<2>().cwiseAbs().maxCoeff() > 2.5f)
+      continue; // the patch border keeps sparse neighbourhoods
+    const ppi::PointGaussian want = fromScratch(map, t, c);
+    const ppi::PointGaussian got = map.target(t).gaussian();
+    ASSERT_TRUE(want.valid && got.valid) << "target " << t;
+    EXPECT_LT((got.covariance() - want.covariance()).norm(),
+              1e-3 * want.covariance().norm() + 1e-6)
+        << "target " << t;
+  }
+}
+
+TEST(IncrementalCutMap, TilesFollowTheSensorAndComeBackUnchanged)
+{
+  const mp::MapperConfig c = smallConfig();
+  mp::LocalMap map(c);
+  mp::IncrementalCutMap cut(c, paramsOf(c));
+  // A 200 m strip mapped along x.
+  for (double x = 0.0; x <= 200.0; x += 10.0) {
+    const Eigen::Vector3d sensor(x, 0, 0);
+    cut.follow(map, sensor);
+    map.insert(patch(float(x) - 5.f, float(x) + 5.f, -3.f, 3.f));
+    cut.addInserted(map, sensor);
+  }
+  const std::size_t at_end = checkSlots(cut);
+  // Loaded: every target of a tile within r_max + radius; none beyond the unload
+  // radius (r_max + radius + one tile).
+  const double load = c.r_max + c.gaussian_radius;
+  const double unload = load + c.tile_size;
+  std::size_t near = 0, far = 0;
+  for (std::size_t s = 0; s < cut.cloud()->size(); ++s) {
+    const Eigen::Vector3f p = (*cut.cloud())[s].getVector3fMap();
+    if (p.allFinite())
+      far += (p.cast<double>() - Eigen::Vector3d(200, 0, 0)).norm() > unload + 20.0;
+  }
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t)
+    near += (map.targetPosition(t).cast<double>() - Eigen::Vector3d(200, 0, 0)).norm()
+            < load - 1.0;
+  EXPECT_EQ(far, 0u);
+  EXPECT_GE(at_end, near);
+  EXPECT_LT(at_end, map.targetSize() / 2);
+  // Going back to the start reloads the first tiles with the Gaussians they had.
+  std::vector<ppi::PointGaussian> before;
+  for (mp::TargetRef t = 0; t < 200; ++t)
+    before.push_back(map.target(t).gaussian());
+  cut.follow(map, Eigen::Vector3d(0, 0, 0));
+  checkSlots(cut);
+  std::size_t matched = 0;
+  for (std::size_t s = 0; s < cut.cloud()->size(); ++s) {
+    const Eigen::Vector3f p = (*cut.cloud())[s].getVector3fMap();
+    if (!p.allFinite())
+      continue;
+    for (mp::TargetRef t = 0; t < 200; ++t)
+      if (map.targetPosition(t) == p) {
+        EXPECT_TRUE(
+            ((*cut.gaussians())[s].covariance() - before[t].covariance()).isZero(1e-9));
+        ++matched;
+      }
+  }
+  EXPECT_EQ(matched, 200u);
+  EXPECT_GT(cut.planeVariance(), 0.0);
+}
+
+} // namespace
