@@ -263,15 +263,20 @@ IncrementalCutMap::addInserted(LocalMap& map, const Eigen::Vector3d& sensor)
   compute(map, added, &neighbours);
   // Older non-final Gaussians that a new point joined the neighbourhood of.
   const int k = std::max(params_.k_neighbours, 1);
-  std::vector<std::uint32_t> fresh = added;
-  std::sort(fresh.begin(), fresh.end());
+  if (++epoch_ == 0) { // wrapped: forget every old mark
+    std::fill(fresh_.begin(), fresh_.end(), 0u);
+    epoch_ = 1;
+  }
+  fresh_.resize(cloud_->size(), 0);
+  for (const std::uint32_t s : added)
+    fresh_[s] = epoch_;
   std::vector<std::uint32_t> redo;
   for (std::size_t i = 0; i < added.size(); ++i)
     for (int c = 0; c < k; ++c) {
       const std::uint32_t s = neighbours[i * k + c];
       if (s == kNoSlot)
         break;
-      if (std::binary_search(fresh.begin(), fresh.end(), s))
+      if (fresh_[s] == epoch_)
         continue;
       TargetPoint& tp = map.target(slot_ref_[s]);
       if (tp.final() || tp.computed_count_ == TargetPoint::kNever)
@@ -313,7 +318,7 @@ IncrementalCutMap::memoryBytes() const
   return cloud_->points.capacity() * sizeof(pcl::PointXYZ)
          + gaussians_->capacity() * sizeof(PointGaussian) + grid_->memoryBytes()
          + (slot_ref_.capacity() + slot_of_.capacity() + free_.capacity()
-            + loaded_list_.capacity() + incomplete_.capacity())
+            + fresh_.capacity() + loaded_list_.capacity() + incomplete_.capacity())
                * sizeof(std::uint32_t)
          + loaded_.capacity();
 }

@@ -130,6 +130,8 @@ private:
   std::vector<char> loaded_;           ///< per tile
   std::vector<std::uint32_t> loaded_list_;
   std::vector<std::uint32_t> incomplete_; ///< slots whose Gaussian ball is cut
+  std::vector<std::uint32_t> fresh_;      ///< per slot: epoch_ when filed last insert
+  std::uint32_t epoch_ = 0;
   double plane_variance_ = 0.0;
   bool have_scale_ = false;
   Eigen::Vector3d scale_centre_ = Eigen::Vector3d::Zero();
