@@ -11,6 +11,7 @@
 //               [--every 5] [--max-scans 0] [--out bench_paper_out] [--data DIR]
 //               [--no-rmax] [--samples 20000] [--seed 0]
 //               [--motion-distortion on|off] [--deskew on|off]
+//               [--map-index incremental|rebuild]
 //
 // The simulated scans are motion-distorted (the simulator's default) unless
 // --motion-distortion off; the mapper deskews them unless --deskew off. Crispness is
@@ -69,6 +70,7 @@ struct Options
   std::uint64_t seed = 0; // 0: the preset's
   bool distortion = true;
   bool deskew = true;
+  ppi::mapper::MapIndex map_index = ppi::mapper::MapIndex::Incremental;
 };
 
 bool
@@ -228,12 +230,15 @@ main(int argc, char** argv)
         opt.distortion = onOff(a, value());
       else if (a == "--deskew")
         opt.deskew = onOff(a, value());
+      else if (a == "--map-index")
+        opt.map_index = ppi::mapper::parseMapIndex(value());
       else {
         std::fprintf(stderr,
                      "usage: %s [--presets lake,forest,skidoo] [--modes "
                      "prior,baseline,penalty-gnss,penalty] [--every N] [--max-scans N] "
                      "[--out DIR] [--data DIR] [--no-rmax] [--samples N] [--seed S] "
-                     "[--motion-distortion on|off] [--deskew on|off]\n",
+                     "[--motion-distortion on|off] [--deskew on|off] "
+                     "[--map-index incremental|rebuild]\n",
                      argv[0]);
         return 1;
       }
@@ -283,6 +288,7 @@ main(int argc, char** argv)
         ppi::mapper::MapperConfig c;
         c.mode = ppi::mapper::parseMapperMode(m);
         c.deskew = opt.deskew;
+        c.map_index = opt.map_index;
         if (preset == "skidoo")
           c.epsilon = 0.10; // the paper's value for the 2 km loop (memory)
         runs.emplace_back(ppi::mapper::toString(c.mode), c);
@@ -291,6 +297,7 @@ main(int argc, char** argv)
         ppi::mapper::MapperConfig c;
         c.r_max = 0.0;
         c.deskew = opt.deskew;
+        c.map_index = opt.map_index;
         if (preset == "skidoo")
           c.epsilon = 0.10;
         runs.emplace_back("penalty-nocut", c);
@@ -360,7 +367,8 @@ main(int argc, char** argv)
   std::ostringstream md;
   md << "# bench_paper\n\nSimulated presets (every " << opt.every
      << " scans, motion distortion " << (opt.distortion ? "on" : "off") << ", deskew "
-     << (opt.deskew ? "on" : "off")
+     << (opt.deskew ? "on" : "off") << ", map index "
+     << ppi::mapper::toString(opt.map_index)
      << "), the four mapper configurations. ATE/RPE/loop gap in m against the "
         "simulator's ground truth; crispness on the map and on the scans stacked at "
         "the run's poses (stacked: one point in 4 of every scan, the same points for "
