@@ -6,8 +6,10 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/search/batch_kd_tree.h>
 #include <pcl_penalty_icp/search/search_method_batch.h>
+#include <pcl_penalty_icp/target_gaussians.h>
 
 #include <pcl/registration/correspondence_estimation.h>
 
@@ -24,7 +26,13 @@ namespace pcl_penalty_icp {
  * The queries go to one BatchSearch of the target, chosen once per target: the one
  * given with setBatchSearch() while it is built on the current target; else a search
  * method handed over with setSearchMethodTarget(tree, true), one query at a time; else
- * a BatchKdTree built here. */
+ * a BatchKdTree built here.
+ *
+ * With a neighbour graph of the target (setNeighbourGraph), a query whose source point
+ * had a nearest neighbour j at the previous call is first answered from j's neighbour
+ * list, which is exact when the certificate of NeighbourGraph holds (after the first
+ * ICP iterations the points move much less than the target's point spacing); only the
+ * other queries go to the search. The result is the same either way. */
 template <typename PointSource, typename PointTarget, typename Scalar = float>
 class CorrespondenceEstimationOMP
 : public pcl::registration::CorrespondenceEstimation<PointSource, PointTarget, Scalar>
@@ -55,6 +63,36 @@ public:
     given_ = search;
   }
 
+  /** \brief k nearest neighbours of the current target (the ICP's, from its Gaussians),
+   * used while its size matches the target; null drops it. The caller keeps it in step
+   * with the target. */
+  void
+  setNeighbourGraph(const NeighbourGraphConstPtr& graph)
+  {
+    graph_ = graph;
+  }
+
+  /** \brief Thread count and minimum job size (min_points_for_threads_search); throws
+   * std::invalid_argument for invalid values (Parallelism::validate). */
+  void
+  setParallelism(const Parallelism& parallelism)
+  {
+    parallelism.validate();
+    parallelism_ = parallelism;
+  }
+  const Parallelism&
+  getParallelism() const
+  {
+    return parallelism_;
+  }
+
+  /** \brief Queries answered from the neighbour graph, and in all, by the last call. */
+  std::size_t
+  getLastCertifiedQueries() const
+  {
+    return last_certified_;
+  }
+
   void determineCorrespondences(pcl::Correspondences& correspondences,
                                 double max_distance) override;
 
@@ -69,8 +107,24 @@ private:
   /** \brief The search of the current target (see the class comment). */
   typename Search::ConstPtr targetSearch();
 
+  /** \brief The nearest neighbour of `p` from the graph list of target point `hint`
+   * when certified (NeighbourGraph); else false. */
+  bool certifiedNearest(const PointSource& p,
+                        std::uint32_t hint,
+                        std::uint32_t& nn,
+                        float& d2) const;
+
   typename Search::ConstPtr given_;
   typename BatchKdTree<PointTarget>::ConstPtr own_; ///< built here, per target
+  NeighbourGraphConstPtr graph_;
+  Parallelism parallelism_;
+  /** \brief Per source index: the nearest target point found by the last call
+   * (NeighbourGraph::kNone: none). Only a candidate: every answer is certified. */
+  std::vector<std::uint32_t> hints_;
+  /** \brief Per-call buffers, kept to avoid reallocating them each ICP iteration. */
+  std::vector<pcl::Correspondence> found_;
+  std::vector<char> ok_;
+  std::size_t last_certified_ = 0;
 };
 
 } // namespace pcl_penalty_icp

@@ -34,6 +34,15 @@ public:
                const Eigen::Vector3d& n,
                double w);
 
+  /** \brief Adds e^T Omega e, e = q - p, for a symmetric positive semi-definite 3x3
+   * information Omega: the sum of the terms w_i (n_i^T e)^2 of eq. 3 with
+   * Omega = sum_i w_i n_i n_i^T, accumulated at once. With a = p - c and
+   * M = [[a]_x; I] (6x3), J_i = M n_i, so H += M Omega M^T, g += M Omega e. Non-finite
+   * input or a zero Omega is skipped (returns false). */
+  bool addInformationTerm(const Eigen::Vector3d& p,
+                          const Eigen::Vector3d& q,
+                          const Eigen::Matrix3d& omega);
+
   /** \brief Adds w (n^T (d_q - d))^2 for a direction d (the current, rotated scan
    * vector) against d_q: J = [(d x n)^T, 0], translation does not enter. Non-finite
    * input or w <= 0 is skipped (returns false). */

@@ -109,6 +109,17 @@ public:
     return target_gaussians_;
   }
   void setGaussianEstimationParams(const GaussianEstimationParams& params);
+
+  /** \brief Thread count and minimum job sizes for the target (and source) Gaussians,
+   * the correspondence search and the normal-equation sums; passed on to the built-in
+   * correspondence estimator and estimator. Throws std::invalid_argument for invalid
+   * values (Parallelism::validate). The result is bit-identical for any setting. */
+  void setParallelism(const Parallelism& parallelism);
+  const Parallelism&
+  getParallelism() const
+  {
+    return parallelism_;
+  }
   const GaussianEstimationParams&
   getGaussianEstimationParams() const
   {
@@ -254,6 +265,15 @@ protected:
   typename Search::ConstPtr caller_search_;
   typename BatchKdTree<PointTarget>::ConstPtr batch_tree_;
   PointGaussiansConstPtr target_gaussians_;
+  /** \brief The target's k nearest neighbours from its Gaussians (our own exact search
+   * only), for the correspondence search's certified queries; null otherwise. */
+  NeighbourGraphPtr target_graph_;
+  /** \brief Registration's kd-tree of the target (tree_) is built only when something
+   * uses it (a replaced correspondence estimator, reciprocal correspondences). */
+  bool pcl_tree_stale_ = false;
+  /** \brief The transformed source, kept between align() calls. */
+  PointCloudSourcePtr input_transformed_;
+  Parallelism parallelism_;
   PointGaussiansConstPtr source_gaussians_;
   bool target_gaussians_dirty_ = true;
   bool target_gaussians_supplied_ = false;

@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/search/batch_kd_tree.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -14,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <type_traits>
 #include <vector>
 
@@ -62,14 +64,43 @@ PointGaussian gaussianFromNormal(const Eigen::Vector3f& normal,
                                  double normal_variance,
                                  double tangent_variance);
 
+/** \brief The k nearest neighbours of every point of one cloud, kept from the
+ * Gaussians' search. They certify a nearest-neighbour query near a known point without
+ * a tree search (CorrespondenceEstimationOMP::setNeighbourGraph): the list of point j
+ * holds every point closer to q_j than its k-th neighbour, so for a query p the
+ * candidate b of that list nearest to p is p's nearest neighbour in the whole cloud
+ * when |p - q_j| + |p - q_b| < reach(j) (the ball around p through q_b lies inside the
+ * ball the list covers). */
+struct NeighbourGraph
+{
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  int k = 0;                             ///< entries per point
+  std::vector<std::uint32_t> neighbours; ///< k per point, closest first (itself first)
+  /** \brief Per point: distance (m) of its k-th neighbour; +inf when the list holds the
+   * whole cloud; 0 (certifies nothing) for a non-finite point. */
+  std::vector<float> reach;
+
+  std::size_t
+  size() const
+  {
+    return reach.size();
+  }
+};
+using NeighbourGraphPtr = pcl::shared_ptr<NeighbourGraph>;
+using NeighbourGraphConstPtr = pcl::shared_ptr<const NeighbourGraph>;
+
 /** \brief Computes one Gaussian per point of `cloud` from its k nearest neighbours in
- * `search` (built on `cloud`), a block of points per query, in parallel with OpenMP.
- * Non-finite points get invalid ones. */
+ * `search` (built on `cloud`), a block of points per query, in parallel with OpenMP
+ * (`parallelism`: thread count, and serial below min_points_for_threads_gaussians).
+ * Non-finite points get invalid ones. With `graph`, the neighbour lists are kept there
+ * (only meaningful for an exact search over the whole cloud). */
 template <typename PointT>
 void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
                            const BatchSearch<PointT>& search,
                            const GaussianEstimationParams& params,
-                           PointGaussians& out);
+                           PointGaussians& out,
+                           const Parallelism& parallelism = {},
+                           NeighbourGraph* graph = nullptr);
 
 /** \brief Same with a PCL search method built on `cloud` (a pcl::KdTreeFLANN or
  * pcl::search::Search), queried one point at a time (same neighbourhoods as a
@@ -80,13 +111,15 @@ template <typename PointT,
 void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
                            const SearchT& tree,
                            const GaussianEstimationParams& params,
-                           PointGaussians& out);
+                           PointGaussians& out,
+                           const Parallelism& parallelism = {});
 
 /** \brief Same, building its own BatchKdTree. */
 template <typename PointT>
 void computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
                            const GaussianEstimationParams& params,
-                           PointGaussians& out);
+                           PointGaussians& out,
+                           const Parallelism& parallelism = {});
 
 /** \brief The median l1 of the valid Gaussians (0 when none). */
 double medianSmallestEigenvalue(const PointGaussians& gaussians);

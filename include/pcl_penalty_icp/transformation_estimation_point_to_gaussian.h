@@ -7,6 +7,7 @@
 
 #include <pcl_penalty_icp/cost_mode.h>
 #include <pcl_penalty_icp/normal_equations.h>
+#include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
 #include <pcl_penalty_icp/target_gaussians.h>
@@ -44,6 +45,9 @@ struct EstimateDiagnostics
  * Gaussians for GaussianToGaussian (indexed by source index, in the original source
  * frame), optional per-source-point weights, the penalties and the current absolute
  * transform T_map_scan (which maps the original source onto the transformed one).
+ *
+ * Terms are summed over fixed blocks of pairs merged in block order, so the result is
+ * the same for any thread count (setParallelism).
  *
  * Without target Gaussians, PointToPlane mode uses the target's normal_x/y/z fields
  * when PointTarget has them. Correspondences whose Gaussian is invalid, or with
@@ -180,6 +184,20 @@ public:
     degeneracy_threshold_ = t;
   }
 
+  /** \brief Thread count and minimum job size (min_pairs_for_threads_accumulation);
+   * throws std::invalid_argument for invalid values (Parallelism::validate). */
+  void
+  setParallelism(const Parallelism& parallelism)
+  {
+    parallelism.validate();
+    parallelism_ = parallelism;
+  }
+  const Parallelism&
+  getParallelism() const
+  {
+    return parallelism_;
+  }
+
   /** \brief Diagnostics of the last estimateRigidTransformation call. */
   const EstimateDiagnostics&
   getLastDiagnostics() const
@@ -203,8 +221,9 @@ protected:
                         SrcIndex src_of,
                         TgtIndex tgt_of,
                         std::vector<Pair>& pairs);
-  /** \brief Pairs of the valid correspondences. */
-  static std::vector<Pair> makePairs(const pcl::Correspondences& correspondences);
+  /** \brief Pairs of the valid correspondences, into `pairs`. */
+  static void makePairs(const pcl::Correspondences& correspondences,
+                        std::vector<Pair>& pairs);
 
   /** \brief Builds the normalised normal equations for the given pairs. */
   NormalEquations accumulate(const PointCloudSource& src,
@@ -232,7 +251,13 @@ protected:
   PenaltiesConstPtr penalties_;
   Eigen::Matrix4d T_map_scan_ = Eigen::Matrix4d::Identity();
   double degeneracy_threshold_ = 1e-9;
+  Parallelism parallelism_;
   mutable EstimateDiagnostics last_;
+  // Buffers reused from call to call (no allocation per ICP iteration once sized); they
+  // make concurrent calls on one estimator unsafe, as last_ already does.
+  mutable std::vector<Pair> pairs_;
+  mutable std::vector<NormalEquations> partial_;
+  mutable std::vector<std::size_t> partial_used_;
 };
 
 #ifndef PCL_PENALTY_ICP_NO_EXTERN_TEMPLATES

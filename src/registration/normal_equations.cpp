@@ -23,7 +23,9 @@ NormalEquations::accumulate(const Vector6d& J, double r, double w)
 {
   if (!(w > 0.0) || !std::isfinite(w) || !J.allFinite() || !std::isfinite(r))
     return false;
-  H_.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+  // Full outer product (both triangles; hessian() reads the lower one): a fixed-size
+  // product, cheaper than the generic selfadjoint rank update.
+  H_.noalias() += (w * J) * J.transpose();
   g_ += (w * r) * J;
   cost_ += w * r * r;
   ++terms_;
@@ -39,6 +41,30 @@ NormalEquations::addTerm(const Eigen::Vector3d& p,
   if (!p.allFinite() || !q.allFinite() || !n.allFinite())
     return false;
   return accumulate(jacobian(p, n, centre_), n.dot(q - p), w);
+}
+
+bool
+NormalEquations::addInformationTerm(const Eigen::Vector3d& p,
+                                    const Eigen::Vector3d& q,
+                                    const Eigen::Matrix3d& omega)
+{
+  if (!p.allFinite() || !q.allFinite() || !omega.allFinite() || !(omega.trace() > 0.0))
+    return false;
+  const Eigen::Vector3d a = p - centre_;
+  Eigen::Matrix3d A; // [a]_x: A n = a x n
+  A << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  const Eigen::Vector3d e = q - p;
+  const Eigen::Matrix3d AO = A * omega;
+  const Eigen::Vector3d oe = omega * e;
+  H_.topLeftCorner<3, 3>().noalias() += AO * A.transpose();
+  H_.topRightCorner<3, 3>() += AO;
+  H_.bottomLeftCorner<3, 3>() += AO.transpose();
+  H_.bottomRightCorner<3, 3>() += omega;
+  g_.head<3>().noalias() += A * oe;
+  g_.tail<3>() += oe;
+  cost_ += e.dot(oe);
+  ++terms_;
+  return true;
 }
 
 bool

@@ -20,8 +20,11 @@ gaussianFromCovariance(const Eigen::Matrix3d& covariance,
   PointGaussian g;
   if (!covariance.allFinite())
     return g;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(
-      0.5 * (covariance + covariance.transpose()));
+  // Closed-form 3x3 decomposition (roots of the characteristic cubic, Eigen's
+  // computeDirect): ~5x cheaper than the iterative QR solver, and in double its error
+  // (~1e-12 relative) is far below the eigenvalue clamp below.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(0.5 * (covariance + covariance.transpose()));
   if (es.info() != Eigen::Success)
     return g;
   Eigen::Vector3d l = es.eigenvalues();
@@ -100,14 +103,17 @@ medianPlaneVariance(const PointGaussians& gaussians,
 template void
 computePointGaussians<pcl::PointXYZ>(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr&,
                                      const GaussianEstimationParams&,
-                                     PointGaussians&);
+                                     PointGaussians&,
+                                     const Parallelism&);
 template void
 computePointGaussians<pcl::PointXYZI>(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr&,
                                       const GaussianEstimationParams&,
-                                      PointGaussians&);
+                                      PointGaussians&,
+                                      const Parallelism&);
 template void computePointGaussians<pcl::PointNormal>(
     const pcl::PointCloud<pcl::PointNormal>::ConstPtr&,
     const GaussianEstimationParams&,
-    PointGaussians&);
+    PointGaussians&,
+    const Parallelism&);
 
 } // namespace pcl_penalty_icp

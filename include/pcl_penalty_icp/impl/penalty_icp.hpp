@@ -48,7 +48,26 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setInputTarget(
   target_gaussians_dirty_ = true;
   target_gaussians_supplied_ = false;
   target_gaussians_.reset();
+  target_graph_.reset();
   batch_tree_.reset();
+  // Registration::initCompute would build its kd-tree of the target here; our own
+  // search answers the correspondences, so build it only when used
+  // (computeTransformation).
+  if (this->target_cloud_updated_ && !this->force_no_recompute_) {
+    this->target_cloud_updated_ = false;
+    pcl_tree_stale_ = true;
+  }
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setParallelism(
+    const Parallelism& parallelism)
+{
+  parallelism.validate();
+  parallelism_ = parallelism;
+  correspondence_omp_->setParallelism(parallelism);
+  estimator_->setParallelism(parallelism);
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -69,6 +88,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::setTargetGaussia
   target_gaussians_ = gaussians;
   target_gaussians_supplied_ = static_cast<bool>(gaussians);
   target_gaussians_dirty_ = !gaussians;
+  target_graph_.reset();
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -109,7 +129,13 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::prepareTargetGau
       && target_gaussians_->size() == target_->size())
     return true;
   auto g = pcl::make_shared<PointGaussians>();
-  computePointGaussians(*target_, *targetSearch(), gaussian_params_, *g);
+  const typename Search::ConstPtr search = targetSearch();
+  // Keep the neighbour lists only from our own exact search over the whole target.
+  target_graph_.reset();
+  if (search == batch_tree_)
+    target_graph_ = pcl::make_shared<NeighbourGraph>();
+  computePointGaussians(
+      *target_, *search, gaussian_params_, *g, parallelism_, target_graph_.get());
   target_gaussians_ = g;
   target_gaussians_dirty_ = false;
   return true;
@@ -164,7 +190,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
     if (source_gaussians_dirty_ || !source_gaussians_
         || source_gaussians_->size() != input_->size()) {
       auto g = pcl::make_shared<PointGaussians>();
-      computePointGaussians<PointSource>(input_, gaussian_params_, *g);
+      computePointGaussians<PointSource>(input_, gaussian_params_, *g, parallelism_);
       source_gaussians_ = g;
       source_gaussians_dirty_ = false;
     }
@@ -220,25 +246,40 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
   if (finite->size() < min_number_correspondences_)
     return fail(output, guess, "Source cloud has too few finite points.");
 
-  PointCloudSourcePtr input_transformed(new PointCloudSource);
-  input_transformed->resize(input_->size());
-  *input_transformed = *input_;
-  if (guess != Matrix4::Identity())
+  // One buffer for the transformed source, reused between calls; transformCloud
+  // copies the other fields, so no separate copy of the input is made.
+  if (!input_transformed_ || input_transformed_ == input_)
+    input_transformed_.reset(new PointCloudSource);
+  const PointCloudSourcePtr input_transformed = input_transformed_;
+  if (guess != Matrix4::Identity()) {
+    input_transformed->resize(input_->size());
     this->transformCloud(*input_, *input_transformed, guess);
+  } else
+    *input_transformed = *input_;
 
   this->determineRequiredBlobData();
   pcl::PCLPointCloud2::Ptr target_blob(new pcl::PCLPointCloud2);
   if (need_target_blob_)
     pcl::toPCLPointCloud2(*target_, *target_blob);
 
+  // Registration's kd-tree of the target, for a replaced estimator or reciprocal
+  // correspondences only (setInputTarget deferred it).
+  if (pcl_tree_stale_
+      && (correspondence_estimation_ != correspondence_omp_
+          || use_reciprocal_correspondence_)) {
+    tree_->setInputCloud(target_);
+    pcl_tree_stale_ = false;
+  }
   correspondence_estimation_->setInputTarget(target_);
   // A replaced (PCL) estimator, and reciprocal searches, reuse the target tree
   // Registration::initCompute built (one build per target); ours queries the same
   // search as the target Gaussians.
   if (tree_ && tree_->getInputCloud() == target_)
     correspondence_estimation_->setSearchMethodTarget(tree_, true);
-  if (correspondence_estimation_ == correspondence_omp_)
+  if (correspondence_estimation_ == correspondence_omp_) {
     correspondence_omp_->setBatchSearch(targetSearch());
+    correspondence_omp_->setNeighbourGraph(target_graph_);
+  }
   if (correspondence_estimation_->requiresTargetNormals())
     correspondence_estimation_->setTargetNormals(target_blob);
   for (auto& rej : correspondence_rejectors_) {
@@ -278,7 +319,9 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
                                                            corr_dist_threshold_);
 
     // 2. rejectors, chained
-    pcl::CorrespondencesPtr temp(new pcl::Correspondences(*correspondences_));
+    pcl::CorrespondencesPtr temp;
+    if (!correspondence_rejectors_.empty())
+      temp.reset(new pcl::Correspondences(*correspondences_));
     for (std::size_t i = 0; i < correspondence_rejectors_.size(); ++i) {
       auto& rej = correspondence_rejectors_[i];
       if (rej->requiresSourcePoints())

@@ -7,15 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pcl_penalty_icp {
 
 namespace detail {
-
-/** \brief Fewer points are done on one thread: waking a second one can cost a
- * scheduler time slice on a loaded machine (~5 ms), more than ~4k points take
- * (~3.5 us each for k = 20). */
-constexpr std::ptrdiff_t kParallelGaussians = 4096;
 
 /** \brief The Gaussian of `p` from its neighbours (cloud indices `nn`, squared
  * distances `d2`, closest first; `found` of them), or an invalid one. */
@@ -64,14 +60,24 @@ void
 computePointGaussians(const pcl::PointCloud<PointT>& cloud,
                       const BatchSearch<PointT>& search,
                       const GaussianEstimationParams& params,
-                      PointGaussians& out)
+                      PointGaussians& out,
+                      const Parallelism& parallelism,
+                      NeighbourGraph* graph)
 {
+  parallelism.validate();
   out.assign(cloud.size(), PointGaussian());
   const int k = std::max(params.k_neighbours, 1);
   const auto n = static_cast<std::ptrdiff_t>(cloud.size());
+  if (graph) {
+    graph->k = k;
+    graph->neighbours.assign(cloud.size() * k, NeighbourGraph::kNone);
+    graph->reach.assign(cloud.size(), 0.0f);
+  }
   const std::ptrdiff_t block = 128;
+  const bool parallel
+      = static_cast<std::size_t>(n) >= parallelism.min_points_for_threads_gaussians;
   OmpExceptionGuard guard;
-#pragma omp parallel if (n >= detail::kParallelGaussians)
+#pragma omp parallel num_threads(parallelism.ompThreads()) if (parallel)
   {
     std::vector<float> xyz;
     std::vector<std::ptrdiff_t> row;
@@ -97,6 +103,13 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
           // Neighbours come closest first; those not found are npos, at the end.
           const int found = static_cast<int>(
               std::find(row_nn, row_nn + k, BatchSearch<PointT>::npos) - row_nn);
+          if (graph) {
+            std::uint32_t* g = graph->neighbours.data() + row[r] * k;
+            for (int j = 0; j < found; ++j)
+              g[j] = static_cast<std::uint32_t>(row_nn[j]);
+            graph->reach[row[r]] = found < k ? std::numeric_limits<float>::infinity()
+                                             : std::sqrt(d2[r * k + k - 1]);
+          }
           out[row[r]] = detail::gaussianFromNeighbours(
               cloud, cloud[row[r]], row_nn, d2.data() + r * k, found, params);
         }
@@ -113,26 +126,28 @@ void
 computePointGaussians(const pcl::PointCloud<PointT>& cloud,
                       const SearchT& tree,
                       const GaussianEstimationParams& params,
-                      PointGaussians& out)
+                      PointGaussians& out,
+                      const Parallelism& parallelism)
 {
   // Not owned: `tree` outlives the call.
   const SearchMethodBatch<PointT, SearchT> search(
       pcl::shared_ptr<const SearchT>(&tree, [](const SearchT*) {}), nullptr);
   computePointGaussians(
-      cloud, static_cast<const BatchSearch<PointT>&>(search), params, out);
+      cloud, static_cast<const BatchSearch<PointT>&>(search), params, out, parallelism);
 }
 
 template <typename PointT>
 void
 computePointGaussians(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
                       const GaussianEstimationParams& params,
-                      PointGaussians& out)
+                      PointGaussians& out,
+                      const Parallelism& parallelism)
 {
   out.clear();
   if (!cloud || cloud->empty())
     return;
   const BatchKdTree<PointT> tree(cloud);
-  computePointGaussians(*cloud, tree, params, out);
+  computePointGaussians(*cloud, tree, params, out, parallelism);
 }
 
 } // namespace pcl_penalty_icp

@@ -88,18 +88,21 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   const auto n_pairs = static_cast<std::ptrdiff_t>(pairs.size());
   const std::ptrdiff_t block = 4096;
   const std::ptrdiff_t n_blocks = (n_pairs + block - 1) / block;
-  std::vector<NormalEquations> partial(n_blocks, NormalEquations(centre));
-  std::vector<std::size_t> partial_used(n_blocks, 0);
+  partial_.assign(n_blocks, NormalEquations(centre));
+  partial_used_.assign(n_blocks, 0);
   // A parallel region costs a thread wake-up, which on a loaded machine can take a
   // scheduler time slice (measured ~5 ms per region, 2 cores, load 5): more than the
-  // whole sum for a few thousand pairs (~1 ms). Threads only for large sums.
-  const bool parallel = n_pairs >= 8 * block;
+  // whole sum for a few thousand pairs (~1 ms). Threads only for large sums
+  // (Parallelism::min_pairs_for_threads_accumulation).
+  const bool parallel
+      = pairs.size() >= parallelism_.min_pairs_for_threads_accumulation && n_blocks > 1;
   OmpExceptionGuard guard;
-#pragma omp parallel for schedule(dynamic, 1) if (parallel)
+#pragma omp parallel for num_threads(parallelism_.ompThreads())                        \
+    schedule(dynamic, 1) if (parallel)
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
     guard.run([&] {
-      NormalEquations& local = partial[b];
-      std::size_t& local_used = partial_used[b];
+      NormalEquations& local = partial_[b];
+      std::size_t& local_used = partial_used_[b];
       PointGaussian g;
       const std::ptrdiff_t end = std::min(n_pairs, (b + 1) * block);
       for (std::ptrdiff_t k = b * block; k < end; ++k) {
@@ -125,26 +128,25 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
           const double w = uw * kernel_.weight(sqrt_s * std::abs(n1.dot(e)));
           local.addTerm(p, q, n1, w * scale_);
         } else {
-          Eigen::Matrix3d V = N;
-          Eigen::Vector3d l = g.eigenvalues.cast<double>();
+          Eigen::Matrix3d info; // W^-1
           if (mode_ == CostMode::GaussianToGaussian) {
-            // W = Sigma_q + R Sigma_p R^T, decomposed again (eq. 3).
+            // W = Sigma_q + R Sigma_p R^T (eq. 3), both positive definite.
             Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
             if (source_gaussians_
                 && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
                 && (*source_gaussians_)[pr.src].valid)
               Sp = (*source_gaussians_)[pr.src].covariance();
-            const Eigen::Matrix3d W = g.covariance() + R_abs * Sp * R_abs.transpose();
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(W);
-            V = es.eigenvectors();
-            l = es.eigenvalues().cwiseMax(1e-12);
-          }
-          // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i
-          const Eigen::Vector3d proj = V.transpose() * e;
-          const double m2 = (proj.array().square() / l.array()).sum();
+            info = (g.covariance() + R_abs * Sp * R_abs.transpose()).inverse();
+          } else
+            info = N * g.eigenvalues.cast<double>().cwiseInverse().asDiagonal()
+                   * N.transpose();
+          // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i, the three rows at once.
+          const double m2 = e.dot(info * e);
+          if (!(m2 >= 0.0))
+            continue; // non-finite (singular W)
           const double w = uw * kernel_.weight(std::sqrt(m2));
-          for (int i = 0; i < 3; ++i)
-            local.addTerm(p, q, V.col(i), w / l(i));
+          if (!local.addInformationTerm(p, q, w * info))
+            continue;
         }
         ++local_used;
       }
@@ -154,8 +156,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   NormalEquations points(centre);
   std::size_t used = 0;
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
-    points.merge(partial[b]);
-    used += partial_used[b];
+    points.merge(partial_[b]);
+    used += partial_used_[b];
   }
 
   // eq. 4: (1/M) sum over points + (1/K) sum over penalties.
@@ -236,19 +238,16 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::makeP
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
-std::vector<typename TransformationEstimationPointToGaussian<PointSource,
-                                                             PointTarget,
-                                                             Scalar>::Pair>
+void
 TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::makePairs(
-    const pcl::Correspondences& correspondences)
+    const pcl::Correspondences& correspondences, std::vector<Pair>& pairs)
 {
-  std::vector<Pair> pairs;
+  pairs.clear();
   pairs.reserve(correspondences.size());
   for (const auto& c : correspondences)
     if (c.index_query >= 0 && c.index_match >= 0)
       pairs.push_back(
           {static_cast<int>(c.index_query), static_cast<int>(c.index_match)});
-  return pairs;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -258,7 +257,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const PointCloudTarget& cloud_tgt,
                                 Matrix4& transformation_matrix) const
 {
-  std::vector<Pair> pairs;
+  std::vector<Pair>& pairs = pairs_;
   const auto same = [](std::size_t i) { return i; };
   transformation_matrix.setIdentity();
   if (makePairs(cloud_src.size(), cloud_tgt.size(), same, same, pairs))
@@ -273,7 +272,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const PointCloudTarget& cloud_tgt,
                                 Matrix4& transformation_matrix) const
 {
-  std::vector<Pair> pairs;
+  std::vector<Pair>& pairs = pairs_;
   const auto src = [&](std::size_t i) { return indices_src[i]; };
   const auto same = [](std::size_t i) { return i; };
   transformation_matrix.setIdentity();
@@ -290,7 +289,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const pcl::Indices& indices_tgt,
                                 Matrix4& transformation_matrix) const
 {
-  std::vector<Pair> pairs;
+  std::vector<Pair>& pairs = pairs_;
   const auto src = [&](std::size_t i) { return indices_src[i]; };
   const auto tgt = [&](std::size_t i) { return indices_tgt[i]; };
   transformation_matrix.setIdentity();
@@ -306,7 +305,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
                                 const pcl::Correspondences& correspondences,
                                 Matrix4& transformation_matrix) const
 {
-  estimate(cloud_src, cloud_tgt, makePairs(correspondences), transformation_matrix);
+  makePairs(correspondences, pairs_);
+  estimate(cloud_src, cloud_tgt, pairs_, transformation_matrix);
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -318,8 +318,9 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::compu
     const Eigen::Matrix4d& T_increment) const
 {
   EstimateDiagnostics diag;
-  return accumulate(cloud_src, cloud_tgt, makePairs(correspondences), T_increment, diag)
-      .cost();
+  std::vector<Pair> pairs;
+  makePairs(correspondences, pairs);
+  return accumulate(cloud_src, cloud_tgt, pairs, T_increment, diag).cost();
 }
 
 } // namespace pcl_penalty_icp
