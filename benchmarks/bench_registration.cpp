@@ -1,11 +1,16 @@
 // bench_registration: median align time and error of PenaltyIterativeClosestPoint in
 // each cost mode next to PCL's ICP, ICP with normals and GICP on the same downsampled
-// clouds, in one run. Prints a table and writes CSV.
+// clouds, in one run, on three real pairs: the outdoor lidar pair, bun0/bun4 and two
+// consecutive KITTI-360 scans. Prints a table and writes CSV.
 //
 //   bench_registration [--repeats 5] [--csv bench_registration.csv] [--data DIR]
+//                      [--threads N]   (PenaltyIterativeClosestPoint's thread count;
+//                                       0: OpenMP's default)
+#include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/penalty_icp.h>
 
+#include <pcl/common/io.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
@@ -23,6 +28,7 @@
 
 namespace {
 using PXYZ = pcl::PointXYZ;
+int g_threads = 0; ///< --threads
 using PN = pcl::PointNormal;
 using Clock = std::chrono::steady_clock;
 
@@ -145,6 +151,9 @@ runPair(const std::string& name,
         std::pair{CostMode::GaussianToGaussian, "penalty_icp g2g"}}) {
     out.push_back(measure(name, label, repeats, T_ref, [&, mode = mode] {
       pcl_penalty_icp::PenaltyIterativeClosestPoint<PXYZ, PXYZ> icp;
+      pcl_penalty_icp::Parallelism par;
+      par.threads = g_threads;
+      icp.setParallelism(par);
       icp.setCostMode(mode);
       return alignWith(icp, src, tgt, max_dist, guess);
     }));
@@ -185,9 +194,12 @@ main(int argc, char** argv)
       csv = argv[i + 1];
     else if (a == "--data")
       data = argv[i + 1];
+    else if (a == "--threads")
+      g_threads = std::max(0, std::atoi(argv[i + 1]));
     else {
-      std::fprintf(
-          stderr, "usage: %s [--repeats N] [--csv FILE] [--data DIR]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--repeats N] [--csv FILE] [--data DIR] [--threads N]\n",
+                   argv[0]);
       return 1;
     }
   }
@@ -244,11 +256,50 @@ main(int argc, char** argv)
             results);
   }
 
+  // Two consecutive KITTI-360 scans (HDL-64E, ~0.5-1 m apart), downsampled as the
+  // outdoor pair. The data has no poses: the reference is PCL GICP on 0.1 m voxels,
+  // coarse to fine from identity (like outdoor_relative.txt, a GICP result).
+  const std::string k360 = data + "/kitti360_0000_3000-3029/velodyne_points/data/";
+  try {
+    pcl::PointCloud<pcl::PointXYZI> a, b;
+    pcl_penalty_icp::io::loadKittiBin(k360 + "0000003000.bin", a);
+    pcl_penalty_icp::io::loadKittiBin(k360 + "0000003001.bin", b);
+    auto tgt_k = pcl::make_shared<pcl::PointCloud<PXYZ>>();
+    auto src_k = pcl::make_shared<pcl::PointCloud<PXYZ>>();
+    pcl::copyPointCloud(a, *tgt_k);
+    pcl::copyPointCloud(b, *src_k);
+    Eigen::Matrix4f T_k = Eigen::Matrix4f::Identity();
+    {
+      const auto s01 = voxel<PXYZ>(src_k, 0.1f), t01 = voxel<PXYZ>(tgt_k, 0.1f);
+      for (double dist : {3.0, 1.0, 0.5}) {
+        pcl::GeneralizedIterativeClosestPoint<PXYZ, PXYZ> ref;
+        ref.setMaxCorrespondenceDistance(dist);
+        ref.setMaximumIterations(50);
+        ref.setTransformationEpsilon(1e-10);
+        ref.setInputSource(s01);
+        ref.setInputTarget(t01);
+        pcl::PointCloud<PXYZ> o;
+        ref.align(o, T_k);
+        T_k = ref.getFinalTransformation();
+      }
+    }
+    runPair("kitti360",
+            voxel<PXYZ>(src_k, 0.25f),
+            voxel<PXYZ>(tgt_k, 0.25f),
+            T_k,
+            perturb(T_k, 2.0, {0.3, -0.2, 0.1}),
+            1.0,
+            repeats,
+            results);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_registration: no KITTI-360 pair (%s)\n", e.what());
+  }
+
   double gicp_ms = 0;
   for (const auto& r : results)
     if (r.pair == "outdoor" && r.method == "pcl::GeneralizedIterativeClosestPoint")
       gicp_ms = r.median_ms;
-  std::printf("%-8s %-40s %8s %8s %10s %10s %9s %12s\n",
+  std::printf("%-9s %-40s %8s %8s %10s %10s %9s %12s\n",
               "pair",
               "method",
               "src",
@@ -273,7 +324,7 @@ main(int argc, char** argv)
       if (q.pair == r.pair && q.method == "pcl::GeneralizedIterativeClosestPoint")
         g = q.median_ms;
     const double speedup = g / r.median_ms;
-    std::printf("%-8s %-40s %8zu %8zu %10.1f %10.4f %9.3f %12.2f%s\n",
+    std::printf("%-9s %-40s %8zu %8zu %10.1f %10.4f %9.3f %12.2f%s\n",
                 r.pair.c_str(),
                 r.method.c_str(),
                 r.src_points,
@@ -287,7 +338,9 @@ main(int argc, char** argv)
             << r.median_ms << r.err_t << r.err_r_deg << r.converged << speedup;
   }
   std::printf("(error: outdoor vs outdoor_relative.txt, a GICP reference; bunny vs "
-              "pcl::IterativeClosestPoint)\n");
+              "pcl::IterativeClosestPoint; kitti360 3001->3000 vs PCL GICP on 0.1 m "
+              "voxels; threads %d)\n",
+              g_threads);
   s.save(csv);
   std::printf("wrote %s\n", csv.c_str());
   return 0;

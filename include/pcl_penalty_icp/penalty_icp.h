@@ -27,6 +27,7 @@ struct IterationRecord
   double cost = 0.0;               ///< J (eq. 4 / 7) before the step
   double point_cost = 0.0;
   double penalty_cost = 0.0;
+  double objective = 0.0;        ///< EstimateDiagnostics::objective before the step
   double step_translation = 0.0; ///< m, of the increment
   double step_rotation = 0.0;    ///< rad, of the increment
   int rank = 0;                  ///< constrained directions of the step
@@ -41,6 +42,24 @@ struct IterationRecord
  * meaning. The default estimator is TransformationEstimationPointToGaussian; target
  * Gaussians are computed once per setInputTarget (k nearest neighbours in the target's
  * KdTreeFLANN, optionally within a radius) or supplied with setTargetGaussians().
+ *
+ * Convergence rule. The loop stops at the first of: PCL's convergence criteria
+ * (maximum iterations, transformation epsilon, rotation epsilon, relative MSE), or,
+ * with the built-in estimator, the objective not decreasing: at iteration k the
+ * estimator evaluates the robust objective J_k (EstimateDiagnostics::objective, eq. 4
+ * with the kernel's rho) at the current pose with the fresh correspondences; when
+ * J_k >= J_{k-1}, the last step did not lower it, the pose of iteration k-1 is
+ * returned and align() reports convergence (state CONVERGENCE_CRITERIA_REL_MSE). Why:
+ * the nearest-neighbour matching minimises point-to-point distance, not the cost, so
+ * ICP with point-to-plane terms is not a descent method. Near the optimum, steps of a
+ * millimetre move source points from one target point's Voronoi cell to the next,
+ * whose plane (its own PCA normal through its own position) is offset by the
+ * surface's roughness: the residuals jump, the objective goes up and down and the
+ * steps keep that size (measured on the outdoor pair at 0.25 m: 5-10% of the matches
+ * change per iteration, 1 mm / 0.02 deg steps, for 10 iterations) instead of falling
+ * below the transformation epsilon. The pose with the lowest objective is the fixed
+ * point of the discrete problem. The Gaussian modes, whose tangential terms follow
+ * the matching's point-to-point metric, usually meet the epsilon first.
  *
  * \code
  * // pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;   // before
@@ -180,6 +199,19 @@ public:
   {
     source_weights_ = weights;
   }
+  /** \brief The stop rule of the class comment (default on): the loop ends, converged,
+   * at the first iteration whose objective is not below the previous one, and the
+   * previous pose is returned. Off: only PCL's convergence criteria stop it. */
+  void
+  setStopWhenObjectiveRises(bool on)
+  {
+    stop_when_objective_rises_ = on;
+  }
+  bool
+  getStopWhenObjectiveRises() const
+  {
+    return stop_when_objective_rises_;
+  }
   /** \brief Targets with fewer points fail align() (hasConverged() == false). */
   void
   setMinTargetPoints(std::size_t n)
@@ -288,6 +320,7 @@ protected:
   RobustKernel kernel_;
   pcl::shared_ptr<const std::vector<float>> source_weights_;
   std::size_t min_target_points_ = 10;
+  bool stop_when_objective_rises_ = true;
   Matrix6d final_hessian_ = Matrix6d::Zero();
   Eigen::Vector3d final_hessian_centre_ = Eigen::Vector3d::Zero();
   std::vector<IterationRecord> trace_;

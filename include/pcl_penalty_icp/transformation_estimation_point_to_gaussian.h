@@ -22,9 +22,14 @@ struct EstimateDiagnostics
   Matrix6d hessian
       = Matrix6d::Zero(); ///< normalised, parametrisation of NormalEquations
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(); ///< linearisation centre c
-  double cost = 0.0;               ///< J of eq. 4 / eq. 7 before the step
-  double point_cost = 0.0;         ///< (1/M) part
-  double penalty_cost = 0.0;       ///< (1/K) part
+  double cost = 0.0;         ///< J of eq. 4 / eq. 7 before the step
+  double point_cost = 0.0;   ///< (1/M) part
+  double penalty_cost = 0.0; ///< (1/K) part
+  /** \brief The robust objective before the step: (1/M) sum 2 rho(r_m) (the kernel's
+   * cost, = point_cost without a kernel) + penalty_cost. Unlike `cost` (IRLS-weighted
+   * squares) it is the function the iterations minimise, so its change from one
+   * iteration to the next is comparable (PenaltyIterativeClosestPoint's stop rule). */
+  double objective = 0.0;
   std::size_t correspondences = 0; ///< M actually used
   std::size_t penalties = 0;       ///< K
   int rank = 0;                    ///< constrained directions of the step
@@ -258,6 +263,7 @@ protected:
   mutable std::vector<Pair> pairs_;
   mutable std::vector<NormalEquations> partial_;
   mutable std::vector<std::size_t> partial_used_;
+  mutable std::vector<double> partial_objective_;
 };
 
 #ifndef PCL_PENALTY_ICP_NO_EXTERN_TEMPLATES

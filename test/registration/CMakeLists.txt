@@ -16,3 +16,4 @@ add_test(NAME install_and_consume
     -P ${PROJECT_SOURCE_DIR}/test/consumer/run_consumer.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
 ppi_add_test(test_omp_exception test_omp_exception.cpp LIBS ${CORE})
+ppi_add_test(test_parallelism test_parallelism.cpp LIBS ${CORE})

@@ -298,6 +298,10 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     convergence_criteria_->setRotationThreshold(1.0 - transformation_epsilon_);
 
   using CC = pcl::registration::DefaultConvergenceCriteria<Scalar>;
+  double previous_objective = std::numeric_limits<double>::infinity();
+  Matrix4 previous_pose = final_transformation_;
+  Matrix6d previous_hessian = final_hessian_;
+  Eigen::Vector3d previous_centre = final_hessian_centre_;
   do {
     pcl::PCLPointCloud2::Ptr input_transformed_blob;
     if (need_source_blob_) {
@@ -362,6 +366,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
       rec.cost = d.cost;
       rec.point_cost = d.point_cost;
       rec.penalty_cost = d.penalty_cost;
+      rec.objective = d.objective;
       rec.rank = d.rank;
       final_hessian_ = d.hessian;
       final_hessian_centre_ = d.centre;
@@ -371,6 +376,21 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     rec.step_rotation
         = Eigen::AngleAxisd(Eigen::Matrix3d(inc.topLeftCorner<3, 3>())).angle();
     trace_.push_back(rec);
+
+    // 4b. the stop rule of the class comment: the last step did not lower the objective
+    if (stop_when_objective_rises_ && transformation_estimation_ == estimator_
+        && nr_iterations_ > 0 && !(rec.objective < previous_objective)) {
+      final_transformation_ = previous_pose; // with its Hessian
+      final_hessian_ = previous_hessian;
+      final_hessian_centre_ = previous_centre;
+      convergence_criteria_->setConvergenceState(CC::CONVERGENCE_CRITERIA_REL_MSE);
+      converged_ = true;
+      break;
+    }
+    previous_objective = rec.objective;
+    previous_pose = final_transformation_;
+    previous_hessian = final_hessian_;
+    previous_centre = final_hessian_centre_;
 
     // 5. compose
     this->transformCloud(*input_transformed, *input_transformed, transformation_);

@@ -90,6 +90,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   const std::ptrdiff_t n_blocks = (n_pairs + block - 1) / block;
   partial_.assign(n_blocks, NormalEquations(centre));
   partial_used_.assign(n_blocks, 0);
+  partial_objective_.assign(n_blocks, 0.0);
   // A parallel region costs a thread wake-up, which on a loaded machine can take a
   // scheduler time slice (measured ~5 ms per region, 2 cores, load 5): more than the
   // whole sum for a few thousand pairs (~1 ms). Threads only for large sums
@@ -103,6 +104,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
     guard.run([&] {
       NormalEquations& local = partial_[b];
       std::size_t& local_used = partial_used_[b];
+      double& local_objective = partial_objective_[b];
       PointGaussian g;
       const std::ptrdiff_t end = std::min(n_pairs, (b + 1) * block);
       for (std::ptrdiff_t k = b * block; k < end; ++k) {
@@ -125,8 +127,10 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         if (mode_ == CostMode::PointToPlane) {
           // eq. 7: s w (e^T n1)^2
           const Eigen::Vector3d n1 = N.col(0);
-          const double w = uw * kernel_.weight(sqrt_s * std::abs(n1.dot(e)));
-          local.addTerm(p, q, n1, w * scale_);
+          const double r = sqrt_s * std::abs(n1.dot(e));
+          const double w = uw * kernel_.weight(r);
+          if (local.addTerm(p, q, n1, w * scale_))
+            local_objective += 2.0 * uw * kernel_.rho(r);
         } else {
           Eigen::Matrix3d info; // W^-1
           if (mode_ == CostMode::GaussianToGaussian) {
@@ -147,6 +151,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
           const double w = uw * kernel_.weight(std::sqrt(m2));
           if (!local.addInformationTerm(p, q, w * info))
             continue;
+          local_objective += 2.0 * uw * kernel_.rho(std::sqrt(m2));
         }
         ++local_used;
       }
@@ -155,15 +160,18 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   guard.rethrow();
   NormalEquations points(centre);
   std::size_t used = 0;
+  double objective = 0.0;
   for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
     points.merge(partial_[b]);
     used += partial_used_[b];
+    objective += partial_objective_[b];
   }
 
   // eq. 4: (1/M) sum over points + (1/K) sum over penalties.
   if (used > 0)
     points.scale(1.0 / static_cast<double>(used));
   diag.point_cost = points.cost();
+  diag.objective = used > 0 ? objective / static_cast<double>(used) : 0.0;
   diag.correspondences = used;
 
   NormalEquations pens(centre);
@@ -187,6 +195,7 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   if (K > 0)
     pens.scale(1.0 / static_cast<double>(K));
   diag.penalty_cost = pens.cost();
+  diag.objective += diag.penalty_cost;
   diag.penalties = K;
 
   points.merge(pens);
