@@ -11,8 +11,10 @@
 namespace pcl_penalty_icp {
 namespace mapper {
 
-GaussianRefresh::GaussianRefresh(const GaussianEstimationParams& params)
+GaussianRefresh::GaussianRefresh(const GaussianEstimationParams& params,
+                                 const Parallelism& parallelism)
 : params_(params)
+, parallelism_(parallelism)
 {}
 
 std::vector<std::ptrdiff_t>
@@ -26,7 +28,10 @@ GaussianRefresh::select(const std::vector<TargetRef>& refs,
   around.assign(n, 0);
   std::vector<char> redo(n, 0);
   OmpExceptionGuard guard;
-#pragma omp parallel for schedule(static) if (n >= detail::kParallelGaussians)
+  const bool parallel
+      = static_cast<std::size_t>(n) >= parallelism_.min_points_for_threads_gaussians;
+#pragma omp parallel for schedule(static) if (parallel)                                \
+    num_threads(parallelism_.ompThreads())
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     guard.run([&] {
       const TargetPoint& tp = targets[refs[i]];
@@ -73,7 +78,9 @@ GaussianRefresh::refresh(const pcl::PointCloud<pcl::PointXYZ>& cloud,
   const auto m = static_cast<std::ptrdiff_t>(todo.size());
   const std::ptrdiff_t block = 128;
   OmpExceptionGuard guard;
-#pragma omp parallel if (m >= detail::kParallelGaussians)
+  const bool parallel
+      = static_cast<std::size_t>(m) >= parallelism_.min_points_for_threads_gaussians;
+#pragma omp parallel if (parallel) num_threads(parallelism_.ompThreads())
   {
     std::vector<float> query;
     std::vector<std::size_t> nn;

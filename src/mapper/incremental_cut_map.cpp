@@ -17,8 +17,6 @@ namespace {
 /// 1.3x slower (lookups cost more than the points they skip).
 constexpr double kCellPerReach = 2.0;
 
-/// Gaussians per call from which a second thread pays (~2 us each).
-constexpr std::ptrdiff_t kParallelGaussianBlock = 512;
 /// Loaded Gaussians sampled for the plane variance (its median within ~1%).
 constexpr std::size_t kScaleSample = 20000;
 
@@ -44,6 +42,7 @@ IncrementalCutMap::IncrementalCutMap(const MapperConfig& config,
 , scale_distance_(config.rebuild_distance)
 , scale_scans_(config.rebuild_max_scans)
 , params_(params)
+, parallelism_(config.parallelism)
 , cloud_(pcl::make_shared<Cloud>())
 , gaussians_(pcl::make_shared<PointGaussians>())
 , grid_(pcl::make_shared<TargetGrid>(cloud_,
@@ -142,7 +141,9 @@ IncrementalCutMap::compute(LocalMap& map,
   if (neighbours)
     neighbours->assign(static_cast<std::size_t>(n) * k, kNoSlot);
   OmpExceptionGuard guard;
-#pragma omp parallel if (n >= kParallelGaussianBlock)
+  const bool parallel
+      = static_cast<std::size_t>(n) >= parallelism_.min_points_for_threads_gaussians;
+#pragma omp parallel if (parallel) num_threads(parallelism_.ompThreads())
   {
     std::vector<std::size_t> nn(k);
     std::vector<float> d2(k);

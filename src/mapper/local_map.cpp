@@ -11,9 +11,6 @@ namespace mapper {
 
 namespace {
 
-/// Scan points from which the epsilon test runs on a second thread (~0.2 us each).
-constexpr std::ptrdiff_t kParallelInsert = 4096;
-
 GaussianEstimationParams
 gaussianParamsOf(const MapperConfig& config)
 {
@@ -29,7 +26,8 @@ gaussianParamsOf(const MapperConfig& config)
 LocalMap::LocalMap(const MapperConfig& config)
 : epsilon_(config.epsilon)
 , target_leaf_(config.target_leaf)
-, refresh_(gaussianParamsOf(config))
+, parallelism_(config.parallelism)
+, refresh_(gaussianParamsOf(config), config.parallelism)
 , tiles_(config.tile_size)
 , changes_(2.0 * std::max(config.gaussian_radius, config.target_leaf))
 {}
@@ -80,7 +78,10 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
   const auto n = static_cast<std::ptrdiff_t>(points_map.size());
   std::vector<char> covered(n, 0);
   OmpExceptionGuard guard;
-#pragma omp parallel for schedule(static) if (n >= kParallelInsert)
+  const bool parallel
+      = static_cast<std::size_t>(n) >= parallelism_.min_points_for_threads_search;
+#pragma omp parallel for schedule(static) if (parallel)                                \
+    num_threads(parallelism_.ompThreads())
   for (std::ptrdiff_t i = 0; i < n; ++i)
     guard.run([&] {
       const Eigen::Vector3f p = points_map[i].getVector3fMap();

@@ -55,6 +55,7 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
   icp_->setRobustKernel(config_.robust_kernel);
   icp_->setMinTargetPoints(config_.min_correspondences);
   icp_->setGaussianEstimationParams(map_->gaussianParams());
+  icp_->setParallelism(config_.parallelism);
 }
 
 Penalties

@@ -172,6 +172,11 @@ MapperConfig::validate() const
   positive(attitude.roll_pitch_stddev, "attitude.roll_pitch_stddev");
   positive(attitude.heading_stddev, "attitude.heading_stddev");
   positive(gnss_covariance_scale, "gnss_covariance_scale");
+  try {
+    parallelism.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("MapperConfig: parallelism: ") + e.what());
+  }
   within(static_cast<double>(min_correspondences), "min_correspondences", 0, 1e9);
   within(min_correspondence_ratio, "min_correspondence_ratio", 0.0, 1.0);
   positive(fallback_max_translation, "fallback_max_translation");
@@ -212,6 +217,20 @@ attitudeField(T AttitudePenaltyConfig::*member)
             std::ostringstream os;
             os.precision(17);
             os << std::boolalpha << c.attitude.*member;
+            return os.str();
+          }};
+}
+
+template <typename T>
+Field
+parallelismField(T Parallelism::*member)
+{
+  return {[member](MapperConfig& c, const YAML::Node& n) {
+            c.parallelism.*member = n.as<T>();
+          },
+          [member](const MapperConfig& c) {
+            std::ostringstream os;
+            os << c.parallelism.*member;
             return os.str();
           }};
 }
@@ -277,6 +296,13 @@ fields()
     m["attitude.heading_stddev"]
         = attitudeField(&AttitudePenaltyConfig::heading_stddev);
     m["attitude.correlated"] = attitudeField(&AttitudePenaltyConfig::correlated);
+    m["parallelism.threads"] = parallelismField(&Parallelism::threads);
+    m["parallelism.min_points_for_threads_gaussians"]
+        = parallelismField(&Parallelism::min_points_for_threads_gaussians);
+    m["parallelism.min_points_for_threads_search"]
+        = parallelismField(&Parallelism::min_points_for_threads_search);
+    m["parallelism.min_pairs_for_threads_accumulation"]
+        = parallelismField(&Parallelism::min_pairs_for_threads_accumulation);
     m["robust_kernel.type"]
         = {[](MapperConfig& c, const YAML::Node& n) {
              c.robust_kernel.type = parseRobustKernelType(n.as<std::string>());
@@ -310,7 +336,8 @@ readMapping(const YAML::Node& node,
     if (!seen.insert(name).second)
       throw std::runtime_error(path + ": mapper config key '" + key
                                + "' is given twice");
-    const bool section = key == "attitude" || key == "robust_kernel";
+    const bool section
+        = key == "attitude" || key == "robust_kernel" || key == "parallelism";
     if (section) {
       if (!kv.second.IsMap())
         throw std::runtime_error(path + ": mapper config key '" + key

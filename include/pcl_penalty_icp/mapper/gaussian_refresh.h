@@ -9,6 +9,7 @@
 #include <pcl_penalty_icp/mapper/change_counts.h>
 #include <pcl_penalty_icp/mapper/cut_map_tree.h>
 #include <pcl_penalty_icp/mapper/target_point.h>
+#include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/target_gaussians.h>
 
 #include <pcl/point_cloud.h>
@@ -31,7 +32,8 @@ namespace mapper {
 class GaussianRefresh
 {
 public:
-  explicit GaussianRefresh(const GaussianEstimationParams& params);
+  GaussianRefresh(const GaussianEstimationParams& params,
+                  const Parallelism& parallelism = Parallelism());
 
   /** \brief Refreshes the Gaussians of target points `refs` (positions `cloud`,
    * kd-tree `tree` on it, gathered within `radius` of `centre`, radius <= 0: the whole
@@ -63,6 +65,7 @@ private:
                                      std::vector<std::uint32_t>& around) const;
 
   GaussianEstimationParams params_;
+  Parallelism parallelism_;
 };
 
 } // namespace mapper

@@ -120,6 +120,7 @@ private:
   int scale_scans_;
   int scans_since_scale_ = 0;
   GaussianEstimationParams params_;
+  Parallelism parallelism_;
   Cloud::Ptr cloud_;
   PointGaussiansPtr gaussians_;
   TargetGrid::Ptr grid_;

@@ -133,6 +133,7 @@ private:
 
   double epsilon_;
   double target_leaf_;
+  Parallelism parallelism_;
   GaussianRefresh refresh_;
   std::vector<Eigen::Vector3f> xyz_; ///< every map point
   std::vector<std::uint32_t> next_;  ///< chain of points in the same target voxel

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <pcl_penalty_icp/cost_mode.h>
+#include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
 
@@ -40,6 +41,15 @@ std::string toString(MapIndex index);
  * std::invalid_argument naming the accepted names otherwise. */
 MapperMode parseMapperMode(const std::string& name);
 std::string toString(MapperMode mode);
+
+/** \brief The mapper's default Parallelism (see MapperConfig::parallelism). */
+inline Parallelism
+mapperParallelism()
+{
+  Parallelism p;
+  p.min_points_for_threads_gaussians = 1024;
+  return p;
+}
 
 /** \brief Every parameter of the mapper. The defaults are the paper's where it gives
  * one (epsilon 5 cm, r_max 100 m) and otherwise values that work on the simulated
@@ -147,6 +157,15 @@ struct MapperConfig
   AttitudePenaltyConfig attitude; ///< geometry and stddev of the attitude points
   /// Multiplies the reported GNSS covariance (1: trust the receiver).
   double gnss_covariance_scale = 1.0;
+
+  // --- threads ---
+  /// The one parallelism setting of the mapper and its registration (YAML section
+  /// `parallelism`): the ICP's stages, the Gaussians computed at insertion
+  /// (min_points_for_threads_gaussians) and the epsilon test of an insertion
+  /// (min_points_for_threads_search). The mapper computes a few thousand Gaussians
+  /// per scan (~3 us each), so its minimum for them is 1024, not the library's 4096.
+  /// Maps and poses do not depend on it.
+  Parallelism parallelism = mapperParallelism();
 
   // --- fallback: the scan keeps the prior pose and is not inserted ---
   std::size_t min_correspondences = 100;   ///< absolute floor
