@@ -151,7 +151,9 @@ MapperConfig::validate() const
   within(gaussian_min_neighbours, "gaussian_min_neighbours", 3, gaussian_k);
   within(gaussian_radius, "gaussian_radius", 1e-3, 1e3);
   within(icp_max_iterations, "icp_max_iterations", 1, 10000);
-  positive(icp_max_correspondence_distance, "icp_max_correspondence_distance");
+  // >= 1 cm: the cut map's grid cells are twice it, and cell coordinates of a map
+  // (50 km) must fit an int.
+  within(icp_max_correspondence_distance, "icp_max_correspondence_distance", 1e-2, 1e3);
   positive(icp_translation_epsilon, "icp_translation_epsilon");
   positive(icp_rotation_epsilon, "icp_rotation_epsilon");
   if (!(std::isfinite(scale) && scale >= 0.0))

@@ -45,6 +45,14 @@ struct KBest
   }
 };
 
+/// Queries farther out find nothing: the map's points lie within 50 km, and the
+/// cell coordinates of a query must fit an int (a diverged pose can be anywhere).
+bool
+searchable(const Eigen::Vector3f& q)
+{
+  return q.allFinite() && q.cwiseAbs().maxCoeff() <= 1.0e6f;
+}
+
 Eigen::Vector3i
 cellOf(const Eigen::Vector3f& p, float inv_cell)
 {
@@ -61,9 +69,9 @@ TargetGrid::TargetGrid(const CloudConstPtr& cloud, double cell_size, double reac
 , inv_cell_(static_cast<float>(1.0 / cell_size))
 , reach_(reach)
 {
-  if (!(cell_size > 0.0) || !std::isfinite(cell_size) || !(reach > 0.0)
-      || !std::isfinite(reach))
-    throw std::invalid_argument("TargetGrid: cell size and reach must be positive");
+  if (!(cell_size >= 1e-3 && cell_size <= 1e4) || !(reach > 0.0 && reach <= 1e4))
+    throw std::invalid_argument(
+        "TargetGrid: cell size must be in [1 mm, 10 km] and reach in (0, 10 km]");
 }
 
 std::size_t
@@ -146,6 +154,9 @@ TargetGrid::cellAt(const Eigen::Vector3i& c) const
 void
 TargetGrid::insert(std::uint32_t index, const Eigen::Vector3f& p)
 {
+  if (!searchable(p))
+    throw std::invalid_argument(
+        "TargetGrid::insert: point not finite or beyond 1000 km");
   const Eigen::Vector3i c = cellOf(p, inv_cell_);
   const std::uint64_t key = voxelKey(c);
   std::uint32_t v = findCell(key);
@@ -207,7 +218,7 @@ TargetGrid::knn(const Eigen::Vector3f& q,
 {
   std::fill(indices, indices + k, npos);
   std::fill(sqr_distances, sqr_distances + k, std::numeric_limits<float>::infinity());
-  if (k <= 0 || !q.allFinite() || size_ == 0)
+  if (k <= 0 || !searchable(q) || size_ == 0)
     return;
   KBest best{k, reach * reach, indices, sqr_distances};
   const auto scan = [&](const Cell& cell) {
@@ -315,7 +326,7 @@ TargetGrid::knnSearch(const float* xyz,
       const Eigen::Vector3f q(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
       indices[i] = npos;
       sqr_distances[i] = std::numeric_limits<float>::infinity();
-      if (!q.allFinite() || !nearest(q, reach, indices[i], sqr_distances[i]))
+      if (!searchable(q) || !nearest(q, reach, indices[i], sqr_distances[i]))
         continue;
       // Rarely the nearest lies outside the ball: search again honouring it.
       const pcl::PointXYZ& p = (*cloud_)[indices[i]];
@@ -345,7 +356,7 @@ TargetGrid::radiusSearch(const pcl::PointXYZ& point,
   indices.clear();
   sqr_distances.clear();
   const Eigen::Vector3f q(point.x, point.y, point.z);
-  if (!q.allFinite() || !(sqr_radius >= 0.f) || !std::isfinite(sqr_radius))
+  if (!searchable(q) || !(sqr_radius >= 0.f) || !(sqr_radius <= 1e8f))
     return 0;
   const Eigen::Vector3f r = Eigen::Vector3f::Constant(std::sqrt(sqr_radius));
   const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
