@@ -56,6 +56,7 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
   icp_->setMinTargetPoints(config_.min_correspondences);
   icp_->setGaussianEstimationParams(map_->gaussianParams());
   icp_->setParallelism(config_.parallelism);
+  icp_->setStopWhenObjectiveRises(config_.icp_stop_when_objective_rises);
 }
 
 Penalties

@@ -269,6 +269,8 @@ fields()
     m["gaussian_radius"] = field(&MapperConfig::gaussian_radius);
     m["gaussian_min_neighbours"] = field(&MapperConfig::gaussian_min_neighbours);
     m["icp_max_iterations"] = field(&MapperConfig::icp_max_iterations);
+    m["icp_stop_when_objective_rises"]
+        = field(&MapperConfig::icp_stop_when_objective_rises);
     m["icp_max_correspondence_distance"]
         = field(&MapperConfig::icp_max_correspondence_distance);
     m["icp_translation_epsilon"] = field(&MapperConfig::icp_translation_epsilon);

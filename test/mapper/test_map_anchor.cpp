@@ -42,7 +42,8 @@ runWithPoorFirstFix(double map_anchor_distance)
     fix.covariance = (k == 0 ? 1.0 : 1e-4) * Eigen::Matrix3d::Identity();
     f.gnss = fix;
     const auto r = mapper.process(f);
-    EXPECT_FALSE(r.fallback) << r.fallback_reason;
+    EXPECT_FALSE(r.fallback) << "scan " << k << ", map_anchor_distance "
+                             << map_anchor_distance << ": " << r.fallback_reason;
   }
   AnchorRun out{mapper.trajectory(), mapper.mapOffset()};
   const auto map = mapper.mapPoints(); // keep the cloud alive while iterating

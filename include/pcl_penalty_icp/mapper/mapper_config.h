@@ -102,7 +102,14 @@ struct MapperConfig
   double icp_max_correspondence_distance = 1.0; ///< m
   double icp_translation_epsilon = 1e-3;        ///< m: convergence on the step
   double icp_rotation_epsilon = 5e-4;           ///< rad: convergence on the step
-  CostMode cost_mode = CostMode::PointToPlane;  ///< eq. 7 (the paper's implementation)
+  /// PenaltyIterativeClosestPoint::setStopWhenObjectiveRises. Off in the mapper: the
+  /// objective is summed over the matches found, so when a scan is still moving onto
+  /// the map (new points come within the correspondence distance) it rises although
+  /// the pose improves; on a box scan whose GNSS fix pulls it 0.2 m per iteration the
+  /// rule ended ICP after 2-3 iterations, and the constant-velocity prior then ran
+  /// 4 m away (test_map_anchor).
+  bool icp_stop_when_objective_rises = false;
+  CostMode cost_mode = CostMode::PointToPlane; ///< eq. 7 (the paper's implementation)
   double scale = 0.0; ///< s of eq. 7 (m^-2); 0: 1 / plane variance of the cut map
   RobustKernel robust_kernel{RobustKernelType::Huber, 3.0};
 
