@@ -1,3 +1,5 @@
+#include "reserve_gently.h"
+
 #include <pcl_penalty_icp/mapper/incremental_cut_map.h>
 
 #include <pcl_penalty_icp/omp_exception.h>
@@ -35,7 +37,7 @@ packCount(std::uint32_t found, std::uint32_t gained)
 IncrementalCutMap::IncrementalCutMap(const MapperConfig& config,
                                      const GaussianEstimationParams& params)
 : load_radius_(config.r_max > 0.0 ? config.r_max + config.gaussian_radius : 0.0)
-, unload_radius_(config.r_max > 0.0 ? load_radius_ + config.tile_size : 0.0)
+, unload_radius_(config.r_max > 0.0 ? load_radius_ + 0.25 * config.tile_size : 0.0)
 , ball_radius_(config.r_max > 0.0 ? std::max(
                    config.r_max - config.fallback_max_translation, 0.5 * config.r_max)
                                   : 0.0)
@@ -63,6 +65,9 @@ IncrementalCutMap::addSlot(TargetRef ref, const Eigen::Vector3f& p)
     free_.pop_back();
   } else {
     s = static_cast<std::uint32_t>(cloud_->size());
+    detail::reserveGently(cloud_->points, 1);
+    detail::reserveGently(*gaussians_, 1);
+    detail::reserveGently(slot_ref_, 1);
     cloud_->push_back(pcl::PointXYZ());
     gaussians_->emplace_back();
     slot_ref_.push_back(kNoSlot);

@@ -27,9 +27,11 @@ namespace mapper {
  * Gaussian per slot and a TargetGrid over the live slots.
  *
  * - Tiles: a tile is loaded once its box comes within r_max + the Gaussian radius of
- *   the sensor and unloaded once it is farther than that plus one tile (so a sensor
- *   moving along a tile border does not load and unload it at every scan). Loading
- *   and unloading cost the tile's own points; nothing else is touched.
+ *   the sensor and unloaded once it is farther than that plus a quarter tile (so a
+ *   sensor moving along the border does not load and unload a tile at every scan).
+ *   Loading and unloading cost the tile's own points; nothing else is touched. The
+ *   loaded tiles hold about 1.5x the points of the r_max ball (whole tiles); memory
+ *   is about 100 bytes per loaded point (the ICP's PointGaussian is 52).
  * - Slots: a freed slot (NaN point, invalid Gaussian) is reused by the next point, so
  *   the cloud, the Gaussians and the grid stay the size of the loaded tiles. The ICP
  *   keeps pointers to all three (setInputTarget, setTargetSearch, setTargetGaussians
