@@ -154,6 +154,7 @@ runPair(const std::string& name,
       pcl_penalty_icp::Parallelism par;
       par.threads = g_threads;
       icp.setParallelism(par);
+      icp.setStopWhenObjectiveRises(true); // the guess is 0.37 m / 2 deg off
       icp.setCostMode(mode);
       return alignWith(icp, src, tgt, max_dist, guess);
     }));

@@ -45,7 +45,8 @@ struct IterationRecord
  *
  * Convergence rule. The loop stops at the first of: PCL's convergence criteria
  * (maximum iterations, transformation epsilon, rotation epsilon, relative MSE), or,
- * with the built-in estimator, the objective not decreasing: at iteration k the
+ * with the built-in estimator and setStopWhenObjectiveRises(true), the objective not
+ * decreasing: at iteration k the
  * estimator evaluates the robust objective J_k (EstimateDiagnostics::objective, eq. 4
  * with the kernel's rho) at the current pose with the fresh correspondences; when
  * J_k >= J_{k-1}, the last step did not lower it, the pose of iteration k-1 is
@@ -199,9 +200,12 @@ public:
   {
     source_weights_ = weights;
   }
-  /** \brief The stop rule of the class comment (default on): the loop ends, converged,
-   * at the first iteration whose objective is not below the previous one, and the
-   * previous pose is returned. Off: only PCL's convergence criteria stop it. */
+  /** \brief The stop rule of the class comment (default off, PCL's behaviour): the loop
+   * ends, converged, at the first iteration whose objective is not below the previous
+   * one, and the previous pose is returned. Meant for a good initial guess: far from
+   * the optimum, correspondences entering the distance threshold can raise the mean
+   * objective of a step that helped (the mapper's poor-first-fix case stops too early
+   * with it), so it is not the default. */
   void
   setStopWhenObjectiveRises(bool on)
   {
@@ -320,7 +324,7 @@ protected:
   RobustKernel kernel_;
   pcl::shared_ptr<const std::vector<float>> source_weights_;
   std::size_t min_target_points_ = 10;
-  bool stop_when_objective_rises_ = true;
+  bool stop_when_objective_rises_ = false;
   Matrix6d final_hessian_ = Matrix6d::Zero();
   Eigen::Vector3d final_hessian_centre_ = Eigen::Vector3d::Zero();
   std::vector<IterationRecord> trace_;
