@@ -84,10 +84,12 @@ mapAndJudge(const ppi::io::Dataset& dataset,
             const std::string& mode,
             const std::string& run_dir,
             std::size_t max_scans,
-            std::size_t samples)
+            std::size_t samples,
+            ppi::mapper::MapIndex map_index)
 {
   ppi::mapper::MapperConfig config;
   config.mode = ppi::mapper::parseMapperMode(mode);
+  config.map_index = map_index;
   ppi::mapper::RunOptions ro;
   ro.max_scans = max_scans;
   ro.write_map = false;
@@ -136,7 +138,12 @@ main(int argc, char** argv)
   app.add_option("--seed", seed, "seed of the generated streams")
       ->capture_default_str();
   app.add_flag("--no-kitti360", no_kitti, "skip the KITTI-360 sequence");
+  std::string map_index = "incremental";
+  app.add_option("--map-index", map_index, "incremental or rebuild")
+      ->check(CLI::IsMember({"incremental", "rebuild"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  const auto index = ppi::mapper::parseMapIndex(map_index);
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path tmp
@@ -188,7 +195,7 @@ main(int argc, char** argv)
         std::fflush(stdout);
         const std::string run = nusc + "/" + grade + "_" + mode;
         Row r = mapAndJudge(
-            *ds, ds->groundTruth(), *stacked, mode, run, max_scans, samples);
+            *ds, ds->groundTruth(), *stacked, mode, run, max_scans, samples, index);
         r.sequence = "nuscenes";
         r.grade = grade;
         rows.push_back(r);
@@ -203,7 +210,7 @@ main(int argc, char** argv)
       const auto ds = ppi::io::openDataset(k360);
       const bench_real::StackedScans ks(*ds, kStride, kMinRange, kMaxRange, max_scans);
       const std::string run = root + "/real_kitti360/baseline";
-      Row r = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples);
+      Row r = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, index);
       r.sequence = "kitti360";
       r.grade = "-";
       rows.push_back(r);

@@ -14,9 +14,9 @@ namespace detail {
 
 /** \brief Reserves room for `extra` more elements growing by 1.25x instead of the
  * library's 2x: the map is the program's memory. */
-template <typename T>
+template <typename T, typename Alloc>
 void
-reserveGently(std::vector<T>& v, std::size_t extra)
+reserveGently(std::vector<T, Alloc>& v, std::size_t extra)
 {
   if (v.size() + extra > v.capacity())
     v.reserve(std::max(v.size() + extra, v.capacity() + v.capacity() / 4 + 1024));
