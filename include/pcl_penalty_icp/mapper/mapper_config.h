@@ -79,11 +79,15 @@ struct MapperConfig
   double target_leaf
       = 0.3; ///< m: one registration point (Gaussian) per voxel of this size
   double tile_size = 25.0; ///< m: tiles of the registration points (cut-map gathering)
-  /// The cut map's index. Incremental: the cut map's search is a voxel grid of
-  /// icp_max_correspondence_distance cells, and the Gaussian of a registration point
+  /// The cut map's index. Incremental: the cut map's search is a voxel grid of cells
+  /// twice icp_max_correspondence_distance, and the Gaussian of a registration point
   /// is computed when it is inserted; rebuild_distance and rebuild_max_scans then only
-  /// set how often the scale s is re-measured.
-  MapIndex map_index = MapIndex::Incremental;
+  /// set how often the scale s is re-measured. It removes the rebuild spikes (mini,
+  /// one scan in 4: p99 94 instead of 226 ms per scan, same median) but on the real
+  /// nuScenes keyframes its maps are 1-3% less crisp and baseline ATE is up to 8%
+  /// worse (bench_real, README), so the default stays Rebuild until that is
+  /// understood.
+  MapIndex map_index = MapIndex::Rebuild;
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
   /// The ball is gathered with radius r_max - rebuild_distance -
