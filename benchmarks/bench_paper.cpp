@@ -70,7 +70,7 @@ struct Options
   std::uint64_t seed = 0; // 0: the preset's
   bool distortion = true;
   bool deskew = true;
-  ppi::mapper::MapIndex map_index = ppi::mapper::MapIndex::Incremental;
+  ppi::mapper::MapIndex map_index = ppi::mapper::MapperConfig().map_index;
 };
 
 bool

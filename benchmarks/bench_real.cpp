@@ -138,7 +138,7 @@ main(int argc, char** argv)
   app.add_option("--seed", seed, "seed of the generated streams")
       ->capture_default_str();
   app.add_flag("--no-kitti360", no_kitti, "skip the KITTI-360 sequence");
-  std::string map_index = "incremental";
+  std::string map_index = ppi::mapper::toString(ppi::mapper::MapperConfig().map_index);
   app.add_option("--map-index", map_index, "incremental or rebuild")
       ->check(CLI::IsMember({"incremental", "rebuild"}))
       ->capture_default_str();
