@@ -208,6 +208,45 @@ TargetGrid::memoryBytes() const
   return b;
 }
 
+template <typename Bound, typename Visit>
+void
+TargetGrid::visitNear(const Eigen::Vector3f& q,
+                      float reach,
+                      const Bound& bound,
+                      const Visit& visit) const
+{
+  // The query's own cell first, then the others within reach whose box is not farther
+  // than bound() (the current k-th best), so close answers read few cells.
+  const Eigen::Vector3i own = cellOf(q, inv_cell_);
+  if (const Cell* c = cellAt(own))
+    visit(*c);
+  const Eigen::Vector3f r = Eigen::Vector3f::Constant(reach);
+  const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
+  const Eigen::Vector3i hi = cellOf(q + r, inv_cell_);
+  const float cs = static_cast<float>(cell_size_);
+  for (int ix = lo.x(); ix <= hi.x(); ++ix) {
+    const float bx = ix * cs;
+    const float dx = std::max({0.f, bx - q.x(), q.x() - (bx + cs)});
+    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
+      const float by = iy * cs;
+      const float dy = std::max({0.f, by - q.y(), q.y() - (by + cs)});
+      const float dxy = dx * dx + dy * dy;
+      if (dxy > bound())
+        continue;
+      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
+        if (ix == own.x() && iy == own.y() && iz == own.z())
+          continue;
+        const float bz = iz * cs;
+        const float dz = std::max({0.f, bz - q.z(), q.z() - (bz + cs)});
+        if (dxy + dz * dz > bound())
+          continue;
+        if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
+          visit(*c);
+      }
+    }
+  }
+}
+
 void
 TargetGrid::knn(const Eigen::Vector3f& q,
                 int k,
@@ -229,34 +268,8 @@ TargetGrid::knn(const Eigen::Vector3f& q,
         best.offer(e.index, d);
     }
   };
-  const Eigen::Vector3i own = cellOf(q, inv_cell_);
-  if (const Cell* c = cellAt(own))
-    scan(*c);
-  const Eigen::Vector3f r = Eigen::Vector3f::Constant(reach);
-  const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
-  const Eigen::Vector3i hi = cellOf(q + r, inv_cell_);
-  const float cs = static_cast<float>(cell_size_);
-  for (int ix = lo.x(); ix <= hi.x(); ++ix) {
-    const float bx = ix * cs;
-    const float dx = std::max({0.f, bx - q.x(), q.x() - (bx + cs)});
-    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
-      const float by = iy * cs;
-      const float dy = std::max({0.f, by - q.y(), q.y() - (by + cs)});
-      const float dxy = dx * dx + dy * dy;
-      if (dxy > best.worst())
-        continue;
-      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
-        if (ix == own.x() && iy == own.y() && iz == own.z())
-          continue;
-        const float bz = iz * cs;
-        const float dz = std::max({0.f, bz - q.z(), q.z() - (bz + cs)});
-        if (dxy + dz * dz > best.worst())
-          continue;
-        if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
-          scan(*c);
-      }
-    }
-  }
+  visitNear(
+      q, reach, [&] { return best.worst(); }, scan);
 }
 
 bool
@@ -278,34 +291,8 @@ TargetGrid::nearest(const Eigen::Vector3f& q,
       best_index = closer ? e.index : best_index;
     }
   };
-  const Eigen::Vector3i own = cellOf(q, inv_cell_);
-  if (const Cell* c = cellAt(own))
-    scan(*c);
-  const Eigen::Vector3f r = Eigen::Vector3f::Constant(reach);
-  const Eigen::Vector3i lo = cellOf(q - r, inv_cell_);
-  const Eigen::Vector3i hi = cellOf(q + r, inv_cell_);
-  const float cs = static_cast<float>(cell_size_);
-  for (int ix = lo.x(); ix <= hi.x(); ++ix) {
-    const float bx = ix * cs;
-    const float dx = std::max({0.f, bx - q.x(), q.x() - (bx + cs)});
-    for (int iy = lo.y(); iy <= hi.y(); ++iy) {
-      const float by = iy * cs;
-      const float dy = std::max({0.f, by - q.y(), q.y() - (by + cs)});
-      const float dxy = dx * dx + dy * dy;
-      if (dxy > best)
-        continue;
-      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
-        if (ix == own.x() && iy == own.y() && iz == own.z())
-          continue;
-        const float bz = iz * cs;
-        const float dz = std::max({0.f, bz - q.z(), q.z() - (bz + cs)});
-        if (dxy + dz * dz > best)
-          continue;
-        if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
-          scan(*c);
-      }
-    }
-  }
+  visitNear(
+      q, reach, [&] { return best; }, scan);
   if (best_index == kNoIndex)
     return false;
   index = best_index;

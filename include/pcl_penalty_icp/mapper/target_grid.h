@@ -117,6 +117,13 @@ private:
   };
   const Cell* cellAt(const Eigen::Vector3i& c) const;
   static constexpr std::uint32_t kNoIndex = 0xffffffffu;
+  /** \brief visit(cell) for the query's cell, then for each other cell within
+   * `reach` whose box lies within sqrt(bound()) of q. */
+  template <typename Bound, typename Visit>
+  void visitNear(const Eigen::Vector3f& q,
+                 float reach,
+                 const Bound& bound,
+                 const Visit& visit) const;
   /** \brief The nearest filed point within reach, ignoring the ball. */
   bool nearest(const Eigen::Vector3f& q,
                float reach,
