@@ -2,7 +2,7 @@
 # CI's second build: clang with AddressSanitizer and UndefinedBehaviorSanitizer (plus
 # libFuzzer's coverage hooks, so the fuzz targets build in the same tree). Runs the
 # unit tests without the long mapper suites, then each fuzz target for FUZZ_SECONDS
-# (default 30) on a copy of its corpus. Needs the packages of install_deps.sh.
+# (default 15; the long campaigns are in test/fuzz/CAMPAIGN.md) on a copy of its corpus. Needs the packages of install_deps.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${SANITIZE_BUILD_DIR:-$here/build-sanitize}
@@ -23,5 +23,5 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd "$build" && ctest --output-on-failure --timeout 900 \
   -E '^(install_and_consume|SimDataset\..*|OmpExceptions\.AbsurdNeighbourCountIsBadAllocNotTerminate)$')
 if [ -f "$here/test/fuzz/run_fuzz.sh" ]; then
-  bash "$here/test/fuzz/run_fuzz.sh" "$build" "${FUZZ_SECONDS:-30}"
+  bash "$here/test/fuzz/run_fuzz.sh" "$build" "${FUZZ_SECONDS:-15}"
 fi
