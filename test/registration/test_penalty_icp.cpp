@@ -2,9 +2,10 @@
 // types, noise and cost modes), drop-in use through pcl::Registration, degenerate
 // geometry with and without GNSS, bad input, diagnostics.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-// GCC 12 flags Eigen's temporaries inside pcl::registration::TransformationEstimationSVD
-// (the drop-in checks run PCL's own estimator) as used after free: a false positive
-// of its -Wuse-after-free in code inlined from PCL's and Eigen's headers.
+// GCC 12 flags Eigen's temporaries inside
+// pcl::registration::TransformationEstimationSVD (the drop-in checks run PCL's own
+// estimator) as used after free: a false positive of its -Wuse-after-free in code
+// inlined from PCL's and Eigen's headers.
 #pragma GCC diagnostic ignored "-Wuse-after-free"
 #endif
 #include "icp_test_util.h"
