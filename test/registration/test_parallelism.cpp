@@ -1,5 +1,6 @@
 // Parallelism: validation of the setting, bit-identical registrations for any thread
 // count, and the stop rule of PenaltyIterativeClosestPoint on the real outdoor pair.
+#include "real_pair_io.h"
 #include "surfaces.h"
 
 #include <pcl_penalty_icp/parallelism.h>
@@ -15,6 +16,7 @@
 
 using namespace pcl_penalty_icp;
 using ppi_test::makeTransform;
+using ppi_test::readMatrix;
 
 namespace {
 using P = pcl::PointXYZ;
@@ -26,22 +28,7 @@ loadVoxel(const std::string& name, float leaf)
 {
   auto in = pcl::make_shared<pcl::PointCloud<P>>();
   EXPECT_EQ(pcl::io::loadPCDFile(kData + name, *in), 0) << name;
-  auto out = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::VoxelGrid<P> vg;
-  vg.setInputCloud(in);
-  vg.setLeafSize(leaf, leaf, leaf);
-  vg.filter(*out);
-  return out;
-}
-
-Eigen::Matrix4f
-readMatrix(const std::string& path)
-{
-  std::ifstream in(path);
-  Eigen::Matrix4f M;
-  for (int i = 0; i < 16; ++i)
-    in >> M(i / 4, i % 4);
-  return M;
+  return ppi_test::voxel<P>(in, leaf);
 }
 
 // The bench's outdoor case: 0.25 m voxels, 2 deg / 0.37 m off the reference.

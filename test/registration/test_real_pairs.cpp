@@ -1,5 +1,6 @@
 // Real scans from ../shared/data: the Stanford bunny pair (bun0/bun4) and the outdoor
 // lidar pair with its reference transform (outdoor_relative.txt).
+#include "real_pair_io.h"
 #include "surfaces.h"
 
 #include <pcl_penalty_icp/penalty_icp.h>
@@ -16,6 +17,8 @@
 using namespace pcl_penalty_icp;
 using ppi_test::makeTransform;
 using ppi_test::poseError;
+using ppi_test::readMatrix;
+using ppi_test::voxel;
 
 namespace {
 constexpr double kDeg = M_PI / 180.0;
@@ -36,28 +39,6 @@ load(const std::string& name)
   return cloud;
 }
 
-template <typename P>
-typename pcl::PointCloud<P>::Ptr
-voxel(const typename pcl::PointCloud<P>::Ptr& in, float leaf)
-{
-  auto out = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::VoxelGrid<P> vg;
-  vg.setInputCloud(in);
-  vg.setLeafSize(leaf, leaf, leaf);
-  vg.filter(*out);
-  return out;
-}
-
-Eigen::Matrix4f
-readMatrix(const std::string& path)
-{
-  std::ifstream in(path);
-  Eigen::Matrix4f M;
-  for (int i = 0; i < 16; ++i)
-    in >> M(i / 4, i % 4);
-  EXPECT_TRUE(in.good() || in.eof()) << path;
-  return M;
-}
 } // namespace
 
 TEST(RealPairs, OutdoorPairWithinReferenceFromPerturbedGuesses)
