@@ -4,6 +4,8 @@ find_package(yaml-cpp REQUIRED)
 add_library(pcl_penalty_icp_mapper
   mapper_config.cpp
   prior.cpp
+  pose_filter.cpp
+  mahalanobis_gate.cpp
   map_anchor.cpp
   scan_filter.cpp
   voxel_hash_map.cpp

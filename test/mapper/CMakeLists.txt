@@ -18,6 +18,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     test_mapper_threads.cpp
     test_scan_filter.cpp
     test_prior.cpp
+    test_pose_filter.cpp
     test_map_anchor.cpp
     test_mapper_fallbacks.cpp
     test_real_data.cpp)

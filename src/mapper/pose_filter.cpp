@@ -1,0 +1,171 @@
+#include <pcl_penalty_icp/mapper/pose_filter.h>
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+#include <limits>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+namespace {
+
+using H39 = Eigen::Matrix<double, 3, 9>;
+
+H39
+gnssRows(bool has_offset)
+{
+  H39 H = H39::Zero();
+  H.block<3, 3>(0, 0).setIdentity();
+  if (has_offset)
+    H.block<3, 3>(0, 6).setIdentity();
+  return H;
+}
+
+H39
+registrationRows()
+{
+  H39 H = H39::Zero();
+  H.block<3, 3>(0, 0).setIdentity();
+  return H;
+}
+
+} // namespace
+
+PoseFilter::PoseFilter(const PoseFilterNoise& noise)
+: noise_(noise)
+, has_offset_state_(noise.map_drift_sigma > 0.0)
+{}
+
+void
+PoseFilter::initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_p)
+{
+  x_.setZero();
+  x_.segment<3>(0) = p;
+  P_.setZero();
+  P_.block<3, 3>(0, 0) = P_p;
+  const double sv = noise_.initial_velocity_sigma;
+  P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
+  initialised_ = true;
+}
+
+void
+PoseFilter::predict(double dt)
+{
+  if (!initialised_ || !(dt > 0.0) || !std::isfinite(dt))
+    return;
+  // F1: p += v dt.
+  const Eigen::Vector3d travel = x_.segment<3>(3) * dt;
+  x_.segment<3>(0) += travel;
+  Matrix9d F = Matrix9d::Identity();
+  F.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
+  P_ = F * P_ * F.transpose();
+  // F2: white acceleration on (p, v); a random walk of b with the distance.
+  const double q = noise_.accel_sigma * noise_.accel_sigma;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  P_.block<3, 3>(0, 0) += q * dt * dt * dt * dt / 4.0 * I;
+  P_.block<3, 3>(0, 3) += q * dt * dt * dt / 2.0 * I;
+  P_.block<3, 3>(3, 0) += q * dt * dt * dt / 2.0 * I;
+  P_.block<3, 3>(3, 3) += q * dt * dt * I;
+  if (has_offset_state_)
+    P_.block<3, 3>(6, 6)
+        += noise_.map_drift_sigma * noise_.map_drift_sigma * travel.norm() * I;
+}
+
+Innovation
+PoseFilter::innovation(const H39& H,
+                       const Eigen::Vector3d& z,
+                       const Eigen::Matrix3d& R) const
+{
+  Innovation out;
+  out.nu = z - H * x_;
+  out.S = H * P_ * H.transpose() + R;
+  const Eigen::LLT<Eigen::Matrix3d> llt(out.S);
+  if (!out.nu.allFinite() || llt.info() != Eigen::Success)
+    out.mahalanobis_squared = std::numeric_limits<double>::infinity();
+  else
+    out.mahalanobis_squared = out.nu.dot(llt.solve(out.nu));
+  return out;
+}
+
+bool
+PoseFilter::update(const H39& H, const Eigen::Vector3d& z, const Eigen::Matrix3d& R)
+{
+  const Innovation in = innovation(H, z, R);
+  if (!std::isfinite(in.mahalanobis_squared))
+    return false;
+  // F5, Joseph form (stays symmetric positive semi-definite).
+  const Eigen::Matrix<double, 9, 3> PHt = P_ * H.transpose();
+  const Eigen::Matrix<double, 9, 3> K
+      = Eigen::LLT<Eigen::Matrix3d>(in.S).solve(PHt.transpose()).transpose();
+  x_ += K * in.nu;
+  const Matrix9d IKH = Matrix9d::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  return true;
+}
+
+Innovation
+PoseFilter::gnssInnovation(const Eigen::Vector3d& antenna,
+                           const Eigen::Matrix3d& R,
+                           const Eigen::Vector3d& lever_map) const
+{
+  return innovation(gnssRows(has_offset_state_), antenna - lever_map, R);
+}
+
+Innovation
+PoseFilter::registrationInnovation(const Eigen::Vector3d& p,
+                                   const Eigen::Matrix3d& R) const
+{
+  return innovation(registrationRows(), p, R);
+}
+
+bool
+PoseFilter::updateGnss(const Eigen::Vector3d& antenna,
+                       const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& lever_map)
+{
+  return initialised_ && update(gnssRows(has_offset_state_), antenna - lever_map, R);
+}
+
+bool
+PoseFilter::updateRegistration(const Eigen::Vector3d& p, const Eigen::Matrix3d& R)
+{
+  return initialised_ && update(registrationRows(), p, R);
+}
+
+void
+PoseFilter::acceptJump(const Eigen::Vector3d& nu)
+{
+  const int block = has_offset_state_ ? 6 : 0;
+  P_.block<3, 3>(block, block)
+      += nu * nu.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
+}
+
+void
+PoseFilter::shiftMapFrame(const Eigen::Vector3d& delta)
+{
+  if (has_offset_state_)
+    x_.segment<3>(6) -= delta;
+}
+
+void
+PoseFilter::forgetVelocity()
+{
+  x_.segment<3>(3).setZero();
+  P_.block<3, 6>(3, 0).setZero();
+  P_.block<6, 3>(0, 3).setZero();
+  P_.block<3, 3>(6, 3).setZero();
+  P_.block<3, 3>(3, 6).setZero();
+  const double sv = noise_.initial_velocity_sigma;
+  P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
+}
+
+void
+PoseFilter::setPosition(const Eigen::Vector3d& p)
+{
+  x_.segment<3>(0) = p;
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp
