@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(pcl_penalty_icp_mapper
   mapper_config.cpp
   prior.cpp
+  heading_offset.cpp
   pose_filter.cpp
   mahalanobis_gate.cpp
   map_anchor.cpp

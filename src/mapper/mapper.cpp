@@ -1,8 +1,11 @@
 #include <pcl_penalty_icp/mapper/mapper.h>
+#include <pcl_penalty_icp/mapper/mode_table.h>
 #include <pcl_penalty_icp/mapper/scan_filter.h>
 
 #include <pcl/common/transforms.h>
 #include <pcl/console/print.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <chrono>
 #include <cmath>
@@ -27,6 +30,39 @@ validated(const MapperConfig& c)
 {
   c.validate();
   return c;
+}
+
+/// The covariance of a registration from its final Hessian H (the parametrisation of
+/// NormalEquations: rotation about the centre c, then translation): C = H^+ with the
+/// unconstrained directions at (1e3)^2; the scan origin o moves by -[o - c]_x w + t.
+/// Under the paper's weighting H is normalised by the M correspondences (one
+/// observation): M H is the information of M independent ones.
+void
+registrationCovariance(
+    const PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>& icp,
+    const Eigen::Isometry3d& T,
+    std::size_t correspondences,
+    Eigen::Matrix3d& C_rotation,
+    Eigen::Matrix3d& C_position)
+{
+  Matrix6d H = icp.getFinalHessian();
+  H *= static_cast<double>(std::max<std::size_t>(correspondences, 1));
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(0.5 * (H + H.transpose()));
+  const double big = 1e6; // m^2 or rad^2 where nothing is known
+  Eigen::Matrix<double, 6, 1> inv;
+  const double top = std::max(es.eigenvalues().maxCoeff(), 0.0);
+  for (int i = 0; i < 6; ++i) {
+    const double l = es.eigenvalues()(i);
+    inv(i) = l > 1e-12 * top && l > 1.0 / big ? 1.0 / l : big;
+  }
+  const Matrix6d C
+      = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+  Eigen::Matrix<double, 3, 6> J;
+  const Eigen::Vector3d r = T.translation() - icp.getFinalHessianCentre();
+  J.leftCols<3>() << 0, r.z(), -r.y(), -r.z(), 0, r.x(), r.y(), -r.x(), 0;
+  J.rightCols<3>().setIdentity();
+  C_rotation = C.topLeftCorner<3, 3>();
+  C_position = J * C * J.transpose();
 }
 
 } // namespace
@@ -63,11 +99,11 @@ Penalties
 Mapper::penaltiesFor(const PriorEstimate& prior) const
 {
   Penalties out;
-  if (!prior.gnss || config_.mode == MapperMode::Baseline
-      || config_.mode == MapperMode::Prior)
+  const ModeRow& row = modeRow(config_.mode);
+  if (!prior.gnss || !row.gnss_penalty)
     return out;
   try {
-    if (config_.mode == MapperMode::Penalty && prior.R_map_scan_imu)
+    if (row.attitude_penalty && prior.R_map_scan_imu)
       return makeGnssAttitudePenalties(prior.gnss->position_enu,
                                        prior.gnss->covariance,
                                        extrinsics_.gnss_lever_arm_scan,
@@ -169,25 +205,19 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   Eigen::Isometry3d T(icp_->getFinalTransformation().cast<double>());
   if (!T.matrix().allFinite())
     return fail("ICP result not finite");
-  const Eigen::Isometry3d d = prior.T_map_scan.inverse() * T;
-  const double dt = d.translation().norm();
-  const double dr = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
-  // A result that left the prior for the GNSS fix (within 3 sigma of it) is the
-  // penalty pulling back after a stretch of poor fixes, not a divergence.
-  bool agrees_with_fix = false;
-  if (prior.gnss && report.penalties > 0) {
-    const double sigma = std::sqrt(prior.gnss->covariance.trace());
-    agrees_with_fix
-        = (T * extrinsics_.gnss_lever_arm_scan - prior.gnss->position_enu).norm()
-          <= 3.0 * sigma + 0.1;
-  }
-  if ((dt > config_.fallback_max_translation && !agrees_with_fix)
-      || dr > config_.fallback_max_rotation_deg) {
-    std::ostringstream os;
-    os.precision(3);
-    os << "diverged from the prior (" << dt << " m, " << dr << " deg)";
-    return fail(os.str());
-  }
+  // One gate for every mode: the registered pose against the prior's prediction,
+  // each with its covariance (no separate translation and rotation thresholds).
+  registrationCovariance(*icp_, T, report.correspondences, C_rotation_, C_position_);
+  // The Hessian sees only the noise of independent returns; the error of a real
+  // registration is dominated by what it does not see (residual motion distortion,
+  // the map's own blur, the voxel grid), hence a floor.
+  const double sr = config_.prior_registration_sigma;
+  const double sa = config_.prior_registration_rotation_sigma;
+  C_position_ += sr * sr * Eigen::Matrix3d::Identity();
+  C_rotation_ += sa * sa * Eigen::Matrix3d::Identity();
+  std::string why;
+  if (!prior_.acceptsRegistration(prior, T, C_rotation_, C_position_, &why))
+    return fail("registration " + why);
   // Not converged within the iteration budget is accepted when the last step is small.
   if (!icp_->hasConverged() && !trace.empty()
       && (trace.back().step_translation > 10.0 * config_.icp_translation_epsilon
@@ -275,7 +305,11 @@ Mapper::process(const io::Frame& frame)
       anchor_.add(fix_enu, prior.gnss->covariance, T * extrinsics_.gnss_lever_arm_scan);
     moveMapFrame(anchor_.estimate(offset_before), prior);
   }
-  prior_.update(frame_map, prior, T);
+  std::optional<Eigen::Matrix3d> registered;
+  if (config_.mode != MapperMode::Prior && map_->size() > 0 && !report.fallback
+      && report.icp_iterations > 0)
+    registered = C_position_;
+  prior_.update(frame_map, prior, T, registered);
   if (!trajectory_.empty())
     anchor_.travel(
         (trajectory_.back().pose.translation() - map_offset_ - T.translation()).norm());

@@ -38,12 +38,15 @@ PoseFilter::PoseFilter(const PoseFilterNoise& noise)
 {}
 
 void
-PoseFilter::initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_p)
+PoseFilter::initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_first)
 {
   x_.setZero();
   x_.segment<3>(0) = p;
   P_.setZero();
-  P_.block<3, 3>(0, 0) = P_p;
+  if (has_offset_state_)
+    P_.block<3, 3>(6, 6) = P_first;
+  else
+    P_.block<3, 3>(0, 0) = P_first;
   const double sv = noise_.initial_velocity_sigma;
   P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
   initialised_ = true;

@@ -4,17 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace pcl_penalty_icp {
 namespace mapper {
 
 namespace {
-
-double
-horizontalSigma(const io::GnssFix& fix)
-{
-  return std::sqrt(std::max(0.0, 0.5 * (fix.covariance(0, 0) + fix.covariance(1, 1))));
-}
 
 bool
 usable(const io::GnssFix& fix)
@@ -23,151 +18,36 @@ usable(const io::GnssFix& fix)
          && fix.covariance.allFinite() && fix.covariance.diagonal().minCoeff() > 0.0;
 }
 
-/// T scaled to a fraction r of itself (translation and rotation angle).
-Eigen::Isometry3d
-scaleMotion(const Eigen::Isometry3d& T, double r)
+/// Rotation of T scaled to a fraction r of its angle.
+Eigen::Matrix3d
+scaleRotation(const Eigen::Matrix3d& R, double r)
 {
-  Eigen::AngleAxisd aa(T.linear());
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::AngleAxisd(aa.angle() * r, aa.axis()).toRotationMatrix();
-  out.translation() = T.translation() * r;
-  return out;
+  const Eigen::AngleAxisd aa(R);
+  return Eigen::AngleAxisd(aa.angle() * r, aa.axis()).toRotationMatrix();
 }
 
-Eigen::Quaterniond
-slerpImu(const std::vector<io::ImuSample>& imu, double t, bool& ok)
+PoseFilterNoise
+filterNoise(const MapperConfig& c)
 {
-  ok = false;
-  if (imu.empty() || t < imu.front().stamp || t > imu.back().stamp)
-    return Eigen::Quaterniond::Identity();
-  auto it = std::lower_bound(
-      imu.begin(), imu.end(), t, [](const io::ImuSample& s, double v) {
-        return s.stamp < v;
-      });
-  ok = true;
-  if (it == imu.begin())
-    return it->orientation;
-  const auto& b = *it;
-  const auto& a = *(it - 1);
-  const double span = b.stamp - a.stamp;
-  const double u = span > 0.0 ? (t - a.stamp) / span : 0.0;
-  return a.orientation.slerp(u, b.orientation);
+  PoseFilterNoise n;
+  n.accel_sigma = c.prior_accel_sigma;
+  n.initial_velocity_sigma = c.prior_initial_velocity_sigma;
+  // Without registrations nothing tells the map's offset from the position.
+  n.map_drift_sigma = modeRow(c.mode).map_offset_state ? c.prior_map_drift_sigma : 0.0;
+  return n;
 }
 
 } // namespace
 
-double
-wrapAngle(double a)
-{
-  a = std::fmod(a + M_PI, 2.0 * M_PI);
-  if (a <= 0.0)
-    a += 2.0 * M_PI;
-  return a - M_PI;
-}
-
-double
-imuYaw(const Eigen::Quaterniond& R_world_imu)
-{
-  const Eigen::Vector3d f = R_world_imu * Eigen::Vector3d::UnitX();
-  return std::atan2(f.y(), f.x());
-}
-
-HeadingOffsetEstimator::HeadingOffsetEstimator(const MapperConfig& config)
-: config_(config)
-{}
-
-void
-HeadingOffsetEstimator::setOffset(double delta, bool fixed)
-{
-  offset_ = wrapAngle(delta);
-  known_ = true;
-  fixed_ = fixed;
-}
-
-bool
-HeadingOffsetEstimator::add(const io::GnssFix& fix,
-                            const Eigen::Quaterniond& R_world_imu)
-{
-  if (fixed_ || !(fix.stamp > last_stamp_))
-    return false;
-  last_stamp_ = fix.stamp;
-  const double sigma = horizontalSigma(fix);
-  if (!usable(fix) || sigma > 0.1 || !R_world_imu.coeffs().allFinite()) {
-    anchor_.reset(); // a bad fix breaks the stretch
-    return false;
-  }
-  const double yaw = imuYaw(R_world_imu);
-  if (!anchor_ || fix.stamp - anchor_->stamp > 2.0) {
-    anchor_ = fix;
-    anchor_yaw_ = yaw;
-    return false;
-  }
-  const Eigen::Vector2d d = (fix.position_enu - anchor_->position_enu).head<2>();
-  const double dist = d.norm();
-  const double dt = fix.stamp - anchor_->stamp;
-  const double need = std::max(config_.heading_track_segment,
-                               20.0 * std::max(sigma, horizontalSigma(*anchor_)));
-  if (dt > 0.0 && dist / dt < config_.moving_speed) {
-    // Standing still or creeping: the track says nothing about the heading.
-    anchor_ = fix;
-    anchor_yaw_ = yaw;
-    return false;
-  }
-  if (dist < need)
-    return false;
-  const double track = std::atan2(d.y(), d.x());
-  // IMU yaw over the stretch: circular mean of its two ends.
-  const double imu_mid = std::atan2(std::sin(yaw) + std::sin(anchor_yaw_),
-                                    std::cos(yaw) + std::cos(anchor_yaw_));
-  const double obs = wrapAngle(imu_mid - track);
-  anchor_ = fix;
-  anchor_yaw_ = yaw;
-  if (known_ && std::abs(wrapAngle(obs - offset_)) > M_PI / 3.0)
-    return false; // reversing, or a turn too sharp for the stretch
-  ++observations_;
-  if (!known_) {
-    sum_sin_ += dist * std::sin(obs);
-    sum_cos_ += dist * std::cos(obs);
-    distance_used_ += dist;
-    if (distance_used_ >= config_.heading_estimation_distance) {
-      offset_ = std::atan2(sum_sin_, sum_cos_);
-      known_ = true;
-    }
-    return true;
-  }
-  distance_used_ += dist;
-  offset_
-      = wrapAngle(offset_ + config_.heading_correction_gain * wrapAngle(obs - offset_));
-  return true;
-}
-
-std::optional<double>
-estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
-                      const std::vector<io::ImuSample>& imu,
-                      const MapperConfig& config,
-                      bool keep_correcting)
-{
-  HeadingOffsetEstimator est(config);
-  for (const auto& fix : gnss) {
-    bool ok = false;
-    const Eigen::Quaterniond q = slerpImu(imu, fix.stamp, ok);
-    if (!ok)
-      continue;
-    est.add(fix, q);
-    if (est.known() && !keep_correcting)
-      break;
-  }
-  if (!est.known())
-    return std::nullopt;
-  return est.offset();
-}
-
 Prior::Prior(const MapperConfig& config, const io::Extrinsics& extrinsics)
 : config_(config)
+, row_(modeRow(config.mode))
 , extrinsics_(extrinsics)
 , R_imu_scan_(
       Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
 , heading_(config)
+, filter_(filterNoise(config))
+, gate_(config.gnss_gate_sigmas, config.gnss_gate_max_rejections)
 {}
 
 Eigen::Quaterniond
@@ -176,32 +56,6 @@ Prior::mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const
   const Eigen::Quaterniond R_map_world(
       Eigen::AngleAxisd(-heading_.offset(), Eigen::Vector3d::UnitZ()));
   return (R_map_world * R_world_imu * R_imu_scan_).normalized();
-}
-
-bool
-Prior::goodForIncrement(const io::GnssFix& fix) const
-{
-  return horizontalSigma(fix) <= config_.prior_gnss_max_sigma;
-}
-
-bool
-Prior::incrementAgreesWithMotion(const Eigen::Vector3d& t_cv,
-                                 const Eigen::Vector3d& t_gnss,
-                                 const Eigen::Matrix3d& C_increment,
-                                 double dt) const
-{
-  // The innovation of the GNSS increment against the constant-velocity prediction,
-  // in the metric of S = C_cv + C_increment with C_cv = (a dt^2 / 2)^2 I for an
-  // unpredicted acceleration a (1-sigma per axis). Beyond gnss_gate_sigmas it is a
-  // jump the platform cannot have made.
-  const double s_cv = 0.5 * config_.prior_accel_sigma * dt * dt;
-  const Eigen::Matrix3d S = s_cv * s_cv * Eigen::Matrix3d::Identity() + C_increment;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(S);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
-    return true; // no usable uncertainty: nothing to gate on
-  const Eigen::Vector3d innovation = t_gnss - t_cv;
-  const double d2 = innovation.dot(ldlt.solve(innovation));
-  return d2 <= config_.gnss_gate_sigmas * config_.gnss_gate_sigmas;
 }
 
 PriorEstimate
@@ -214,111 +68,125 @@ Prior::predict(const io::Frame& frame)
     heading_.add(*frame.gnss, frame.imu->orientation.normalized());
   if (have_imu)
     est.R_map_scan_imu = mapScanFromImu(frame.imu->orientation.normalized());
-
-  // Constant-velocity prediction (also the gate of the GNSS fix).
-  Eigen::Isometry3d cv = last_pose_;
   const double dt = frames_ > 0 ? frame.stamp - last_stamp_ : 0.0;
-  const bool have_cv = frames_ > 1 && last_dt_ > 0.0 && dt > 0.0;
-  if (have_cv)
-    cv = last_pose_ * scaleMotion(last_delta_, std::min(dt / last_dt_, 5.0));
 
-  // Rotation.
-  Eigen::Matrix3d R = cv.linear();
-  est.rotation_source = frames_ > 1 ? "constant-velocity" : "none";
-  if (est.R_map_scan_imu) {
-    if (config_.mode == MapperMode::Prior || frames_ == 0 || !last_imu_) {
-      R = est.R_map_scan_imu->toRotationMatrix();
-      est.rotation_source = "imu";
-    } else {
-      const Eigen::Quaterniond prev = mapScanFromImu(*last_imu_);
-      R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix()
-          * last_pose_.linear();
-      est.rotation_source = "imu-increment";
-    }
+  // Attitude: the IMU's change on the last (registered) attitude, else the last
+  // angular velocity. Its sigma grows with the time since the last pose.
+  Eigen::Matrix3d R = last_pose_.linear();
+  est.rotation_source = "none";
+  est.rotation_sigma = M_PI; // nothing known: the gate does not judge the rotation
+  if (est.R_map_scan_imu && (!row_.registration || frames_ == 0 || !last_imu_)) {
+    R = est.R_map_scan_imu->toRotationMatrix();
+    est.rotation_source = "imu";
+    est.rotation_sigma
+        = std::max(frame.imu->rpy_stddev.maxCoeff(), config_.attitude.heading_stddev);
+  } else if (est.R_map_scan_imu) {
+    const Eigen::Quaterniond prev = mapScanFromImu(*last_imu_);
+    R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix() * R;
+    est.rotation_source = "imu-increment";
+    est.rotation_sigma = config_.prior_imu_rotation_rate_sigma * dt;
+  } else if (frames_ > 1 && last_dt_ > 0.0 && dt > 0.0) {
+    R = R * scaleRotation(last_delta_.linear(), std::min(dt / last_dt_, 5.0));
+    est.rotation_source = "constant-velocity";
+    est.rotation_sigma = config_.prior_angular_accel_sigma * dt * dt;
   }
 
-  // The fix: usable and consistent with the constant-velocity prediction.
-  std::optional<io::GnssFix> fix;
-  if (frame.gnss && usable(*frame.gnss)) {
+  // Position: the filter's prediction (F1, F2), then the fix through the gate (F3).
+  if (filter_.initialised())
+    filter_.predict(dt);
+  est.translation_source = filter_.initialised() ? "filter" : "none";
+  const Eigen::Vector3d lever = R * extrinsics_.gnss_lever_arm_scan;
+  if (row_.gnss_filter && frame.gnss && usable(*frame.gnss)) {
     io::GnssFix f = *frame.gnss;
     f.covariance *= config_.gnss_covariance_scale;
-    Eigen::Vector3d predicted = cv * extrinsics_.gnss_lever_arm_scan;
-    // Without penalties the map is not tied to ENU and drifts from the fixes by
-    // design: gate the fix on its motion since the last accepted fix instead.
-    if (config_.mode == MapperMode::Baseline && last_fix_)
-      predicted = last_fix_->position_enu
-                  + (cv * extrinsics_.gnss_lever_arm_scan
-                     - last_fix_pose_ * extrinsics_.gnss_lever_arm_scan);
-    const double sigma = std::sqrt(f.covariance.trace());
-    const double age = std::max(0.0, frame.stamp - last_accepted_fix_stamp_);
-    // The prediction is only as good as the fix it last followed: after a stretch of
-    // Single fixes (sigma ~3 m) an RTK fix metres away is the truth coming back, not an
-    // outlier.
-    const double combined = std::hypot(sigma, last_accepted_sigma_);
-    const double gate
-        = config_.gnss_gate_sigmas * combined + 1.0 + 0.5 * std::min(age, 60.0);
-    const bool inside = (f.position_enu - predicted).norm() <= gate;
-    if (frames_ == 0 || inside
-        || rejected_in_row_ + 1 >= config_.gnss_gate_max_rejections) {
-      fix = f;
+    if (!filter_.initialised()) {
+      // The first fix starts the filter (and defines the map frame's offset).
+      filter_.initialise(f.position_enu - lever, f.covariance);
       est.gnss = f;
-      est.gnss_reacquired = frames_ > 0 && !inside;
-      rejected_in_row_ = 0;
-      last_accepted_sigma_ = sigma;
+      est.translation_source = "gnss";
     } else {
-      est.gnss_rejected = true;
-      ++rejected_in_row_;
+      const Innovation in = filter_.gnssInnovation(f.position_enu, f.covariance, lever);
+      est.gnss_mahalanobis_squared = in.mahalanobis_squared;
+      const GateDecision d = gate_.test(in);
+      if (d == GateDecision::Rejected)
+        est.gnss_rejected = true;
+      else {
+        est.gnss = f;
+        est.gnss_reacquired = d == GateDecision::AcceptedOnEvidence;
+        // With registrations the fix updates the filter after them (update()): the
+        // registration pins the position first, so the fix's disagreement with the
+        // map goes to the map's offset b, not into the prediction the ICP starts
+        // from. Without, it updates at once (the pose is the filter's).
+        if (!row_.registration) {
+          if (est.gnss_reacquired)
+            filter_.acceptJump(in.nu);
+          filter_.updateGnss(f.position_enu, f.covariance, lever);
+          est.translation_source = "gnss";
+        }
+      }
     }
   }
-
-  // Translation.
-  const Eigen::Vector3d lever = extrinsics_.gnss_lever_arm_scan;
-  Eigen::Vector3d t = cv.translation();
-  est.translation_source = frames_ > 1 ? "constant-velocity" : "none";
-  if (fix && (config_.mode == MapperMode::Prior || frames_ == 0)) {
-    t = fix->position_enu - R * lever;
-    est.translation_source = "gnss";
-  } else if (fix && anchor_fix_ && goodForIncrement(*fix)
-             && fix->stamp - anchor_fix_->stamp <= 1.0 + 1e-9) {
-    const Eigen::Matrix3d R_anchor = anchor_pose_.linear();
-    const Eigen::Vector3d t_gnss = anchor_pose_.translation()
-                                   + (fix->position_enu - R * lever)
-                                   - (anchor_fix_->position_enu - R_anchor * lever);
-    // The receiver's errors are time-correlated (first-order Gauss-Markov, time
-    // constant tau): the increment over dt has covariance (1 - e^(-dt/tau)) (C + C').
-    const double dt_fix = std::max(0.0, fix->stamp - anchor_fix_->stamp);
-    const double decorrelated
-        = 1.0 - std::exp(-dt_fix / config_.gnss_error_correlation_s);
-    if (!have_cv
-        || incrementAgreesWithMotion(t,
-                                     t_gnss,
-                                     decorrelated
-                                         * (fix->covariance + anchor_fix_->covariance),
-                                     dt)) {
-      t = t_gnss;
-      est.translation_source = "gnss-increment";
-    } else
-      est.gnss_increment_rejected = true; // constant velocity
-  }
+  if (!filter_.initialised()) // no fix yet: the map frame starts at the first scan
+    filter_.initialise(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
   est.T_map_scan.linear() = R;
-  est.T_map_scan.translation() = t;
+  est.T_map_scan.translation() = filter_.position();
+  est.position_covariance = filter_.positionCovariance();
   return est;
+}
+
+bool
+Prior::acceptsRegistration(const PriorEstimate& prior,
+                           const Eigen::Isometry3d& T,
+                           const Eigen::Matrix3d& C_rotation,
+                           const Eigen::Matrix3d& C_position,
+                           std::string* why) const
+{
+  const Innovation pos = filter_.registrationInnovation(T.translation(), C_position);
+  const Eigen::AngleAxisd aa(T.linear() * prior.T_map_scan.linear().transpose());
+  const Eigen::Vector3d r = aa.angle() * aa.axis();
+  const double s2 = prior.rotation_sigma * prior.rotation_sigma;
+  const Eigen::Matrix3d S_rot = s2 * Eigen::Matrix3d::Identity() + C_rotation;
+  const Eigen::LLT<Eigen::Matrix3d> llt(S_rot);
+  const double d2_rot = llt.info() == Eigen::Success && r.allFinite()
+                            ? r.dot(llt.solve(r))
+                            : std::numeric_limits<double>::infinity();
+  const bool ok = gate_.inside(pos.mahalanobis_squared) && gate_.inside(d2_rot);
+  if (!ok && why) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "outside the gate (position " << pos.nu.norm() << " m, "
+       << std::sqrt(pos.mahalanobis_squared) << " sigma; rotation "
+       << aa.angle() * 180.0 / M_PI << " deg, " << std::sqrt(d2_rot) << " sigma)";
+    *why = os.str();
+  }
+  return ok;
 }
 
 void
 Prior::shiftFixes(const Eigen::Vector3d& delta)
 {
-  if (anchor_fix_)
-    anchor_fix_->position_enu -= delta;
-  if (last_fix_)
-    last_fix_->position_enu -= delta;
+  filter_.shiftMapFrame(delta);
 }
 
 void
 Prior::update(const io::Frame& frame,
               const PriorEstimate& prior,
-              const Eigen::Isometry3d& T)
+              const Eigen::Isometry3d& T,
+              const std::optional<Eigen::Matrix3d>& registration)
 {
+  if (registration && !filter_.updateRegistration(T.translation(), *registration))
+    filter_.setPosition(T.translation()); // no usable covariance: take the pose
+  if (row_.registration && prior.gnss && frames_ > 0) {
+    // The fix the gate let through (given in the map frame as it is now: the map
+    // anchor may have moved it since predict()).
+    const Eigen::Vector3d lever = T.linear() * extrinsics_.gnss_lever_arm_scan;
+    if (prior.gnss_reacquired)
+      filter_.acceptJump(
+          filter_
+              .gnssInnovation(prior.gnss->position_enu, prior.gnss->covariance, lever)
+              .nu);
+    filter_.updateGnss(prior.gnss->position_enu, prior.gnss->covariance, lever);
+  }
   if (frames_ > 0) {
     const double dt = frame.stamp - last_stamp_;
     if (dt > 0.0) {
@@ -326,8 +194,8 @@ Prior::update(const io::Frame& frame,
       last_dt_ = dt;
     }
   }
-  // The jump to the fix is not a velocity (a baseline pose never jumps to the fix).
-  if (prior.gnss_reacquired && config_.mode != MapperMode::Baseline)
+  // A jump of the prior-mode pose to a fix accepted on evidence is not a velocity.
+  if (prior.gnss_reacquired && !row_.registration)
     last_delta_ = Eigen::Isometry3d::Identity();
   last_pose_ = T;
   last_stamp_ = frame.stamp;
@@ -335,15 +203,6 @@ Prior::update(const io::Frame& frame,
     last_imu_ = frame.imu->orientation.normalized();
   else
     last_imu_.reset();
-  if (prior.gnss) {
-    last_accepted_fix_stamp_ = frame.stamp;
-    last_fix_ = prior.gnss;
-    last_fix_pose_ = T;
-    if (goodForIncrement(*prior.gnss) && !prior.gnss_increment_rejected) {
-      anchor_fix_ = prior.gnss;
-      anchor_pose_ = T;
-    }
-  }
   ++frames_;
 }
 

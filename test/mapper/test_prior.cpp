@@ -1,8 +1,11 @@
-// The prior (GNSS + IMU prediction): the fix gate in its three situations.
+// The prior (PoseFilter + MahalanobisGate + mode table): the fix gate, the
+// registration gate, fixes of every grade, and the recovery of a precise fix after a
+// degraded stretch.
 #include <pcl_penalty_icp/mapper/prior.h>
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -11,26 +14,38 @@ namespace io = pcl_penalty_icp::io;
 
 namespace {
 
-TEST(Prior, GateAcceptsTheFixAgainAfterRepeatedRejections)
+io::Frame
+frameWithFix(double stamp, const Eigen::Vector3d& p, double sigma)
+{
+  io::Frame f;
+  f.stamp = stamp;
+  io::GnssFix fix;
+  fix.stamp = stamp;
+  fix.position_enu = p;
+  fix.covariance = sigma * sigma * Eigen::Matrix3d::Identity();
+  f.gnss = fix;
+  return f;
+}
+
+const Eigen::Matrix3d kRegistration = 0.05 * 0.05 * Eigen::Matrix3d::Identity();
+
+} // namespace
+
+TEST(Prior, AJumpOfTheFixesIsAcceptedOnTheStatedEvidence)
 {
   // Prior mode, RTK-quality fixes: the platform stands at the origin, then the fixes
-  // jump 50 m (a real jump: say, the first fixes were a multipath outlier). A gate
-  // that only widened with age would reject them for ~100 s; after
-  // gnss_gate_max_rejections in a row the next one is taken.
+  // jump 50 m and stay there (say, the first fixes were a multipath outlier). The gate
+  // rejects the first two and accepts the third, when gnss_gate_max_rejections (3)
+  // innovations in a row agree with each other.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Prior;
   ASSERT_EQ(config.gnss_gate_max_rejections, 3);
   mp::Prior prior(config, io::Extrinsics());
-  io::GnssFix fix;
-  fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
-  io::Frame f;
   std::vector<bool> rejected, reacquired;
   std::vector<double> x;
   for (int k = 0; k < 7; ++k) {
-    f.stamp = k;
-    fix.stamp = k;
-    fix.position_enu = Eigen::Vector3d(k < 2 ? 0.0 : 50.0, 0, 0);
-    f.gnss = fix;
+    const io::Frame f
+        = frameWithFix(k, Eigen::Vector3d(k < 2 ? 0.0 : 50.0, 0, 0), 0.01);
     const mp::PriorEstimate est = prior.predict(f);
     rejected.push_back(est.gnss_rejected);
     reacquired.push_back(est.gnss_reacquired);
@@ -41,95 +56,148 @@ TEST(Prior, GateAcceptsTheFixAgainAfterRepeatedRejections)
             (std::vector<bool>{false, false, true, true, false, false, false}));
   EXPECT_EQ(reacquired,
             (std::vector<bool>{false, false, false, false, true, false, false}));
-  EXPECT_NEAR(x[3], 0.0, 1e-9); // held at the prediction while rejecting
-  EXPECT_NEAR(x[4], 50.0, 1e-9);
-  EXPECT_NEAR(x[6], 50.0, 1e-9);
+  EXPECT_NEAR(x[3], 0.0, 0.05); // held at the prediction while rejecting
+  EXPECT_NEAR(x[4], 50.0, 0.05);
+  EXPECT_NEAR(x[6], 50.0, 0.05);
   config.gnss_gate_max_rejections = 0;
-  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_THROW(mp::Prior(config, io::Extrinsics()), std::invalid_argument);
 }
 
-TEST(Prior, BaselineGatesTheFixOnItsMotionNotOnTheDriftedPose)
+TEST(Prior, OneOutlierFixIsRejectedAndSingleGradeFixesAreAllUsed)
 {
-  // Baseline mode, RTK fixes 1 m apart along x; the registered poses (no penalty)
-  // drift 0.5 m sideways per scan from them. Gated on the absolute position, the fixes
-  // would fail from the fourth scan on (gate 5 sigma + 1 m ~ 1.2 m) and the prior
-  // would lose the GNSS increment; gated on their motion they all pass.
+  // Driving at 10 m/s, fixes at 10 Hz. RTK (2 cm): one fix 8 m off is rejected and
+  // moves nothing. Single grade (sigma 1.5 m, white here): every fix is used through
+  // its covariance, none is dropped for being imprecise, and the filter's position is
+  // better than the fixes'.
+  for (double sigma : {0.02, 1.5}) {
+    mp::MapperConfig config;
+    config.mode = mp::MapperMode::Prior;
+    mp::Prior prior(config, io::Extrinsics());
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n(0.0, sigma);
+    double err2_fix = 0.0, err2_prior = 0.0;
+    int used = 0;
+    const int outlier = 40;
+    for (int k = 0; k < 200; ++k) {
+      const Eigen::Vector3d truth(1.0 * k, 0, 0);
+      Eigen::Vector3d z = truth + Eigen::Vector3d(n(rng), n(rng), n(rng));
+      if (sigma < 0.1 && k == outlier)
+        z.y() += 8.0;
+      const io::Frame f = frameWithFix(0.1 * k, z, sigma);
+      const mp::PriorEstimate est = prior.predict(f);
+      used += est.gnss ? 1 : 0;
+      if (sigma < 0.1 && k == outlier) {
+        EXPECT_TRUE(est.gnss_rejected);
+        EXPECT_NEAR(est.T_map_scan.translation().y(), 0.0, 0.05);
+      }
+      if (k >= 20) {
+        err2_fix += (z - truth).squaredNorm();
+        err2_prior += (est.T_map_scan.translation() - truth).squaredNorm();
+      }
+      prior.update(f, est, est.T_map_scan);
+    }
+    if (sigma < 0.1) {
+      EXPECT_EQ(used, 199);
+    } else {
+      EXPECT_EQ(used, 200);
+      EXPECT_LT(err2_prior, 0.5 * err2_fix);
+    }
+  }
+}
+
+TEST(Prior, BaselineFollowsTheRegistrationsWhileTheMapDriftsFromTheFixes)
+{
+  // Baseline: the registrations drift 2 cm per metre sideways from RTK fixes 1 m
+  // apart (the map is not tied to ENU). The fixes keep passing the gate (the map's
+  // offset b walks with the distance) and the prediction follows the map.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
   mp::Prior prior(config, io::Extrinsics());
-  io::GnssFix fix;
-  fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
-  io::Frame f;
-  for (int k = 0; k < 10; ++k) {
-    f.stamp = fix.stamp = 0.5 * k;
-    fix.position_enu = Eigen::Vector3d(k, 0, 0);
-    f.gnss = fix;
+  for (int k = 0; k < 150; ++k) {
+    const io::Frame f = frameWithFix(0.1 * k, Eigen::Vector3d(k, 0, 0), 0.02);
     const mp::PriorEstimate est = prior.predict(f);
     EXPECT_FALSE(est.gnss_rejected) << "scan " << k;
-    if (k > 0) {
-      EXPECT_EQ(est.translation_source, "gnss-increment") << "scan " << k;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(k, 0.02 * k, 0);
+    if (k > 5) {
+      EXPECT_NEAR(est.T_map_scan.translation().y(), 0.02 * k, 0.05) << "scan " << k;
+    }
+    EXPECT_TRUE(prior.acceptsRegistration(
+        est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration));
+    prior.update(f, est, T, kRegistration);
+  }
+  EXPECT_NEAR(prior.filter().mapOffset().y(), -0.02 * 149, 0.1);
+}
+
+TEST(Prior, RegistrationOutsideTheGateIsRejected)
+{
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  mp::Prior prior(config, io::Extrinsics());
+  mp::PriorEstimate est;
+  for (int k = 0; k < 30; ++k) {
+    const io::Frame f = frameWithFix(0.1 * k, Eigen::Vector3d(0.5 * k, 0, 0), 0.02);
+    est = prior.predict(f);
+    prior.update(f, est, est.T_map_scan, kRegistration);
+  }
+  const io::Frame f = frameWithFix(3.0, Eigen::Vector3d(15.0, 0, 0), 0.02);
+  est = prior.predict(f);
+  const Eigen::Matrix3d C_rot = 1e-6 * Eigen::Matrix3d::Identity();
+  Eigen::Isometry3d T = est.T_map_scan;
+  T.translation().x() += 0.1; // an ordinary correction
+  EXPECT_TRUE(prior.acceptsRegistration(est, T, C_rot, kRegistration));
+  T.translation().x() += 2.0; // a wrong basin
+  std::string why;
+  EXPECT_FALSE(prior.acceptsRegistration(est, T, C_rot, kRegistration, &why));
+  EXPECT_NE(why.find("outside the gate"), std::string::npos) << why;
+  T = est.T_map_scan;
+  T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix()
+               * T.linear(); // 17 deg within 0.1 s
+  EXPECT_FALSE(prior.acceptsRegistration(est, T, C_rot, kRegistration));
+}
+
+TEST(Prior, PreciseFixesAfterADegradedStretchAreUsedAgain)
+{
+  // Penalty mode: 60 s of single-grade fixes (sigma 1.5 m) that sit 4 m east of the
+  // map (the map followed them only loosely), then RTK comes back at the same place.
+  // The registrations pin the position; the filter's map offset b absorbs the 4 m,
+  // so the precise fixes pass the gate (at once, or on evidence) and are penalties
+  // again; the position is not thrown to them.
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  mp::Prior prior(config, io::Extrinsics());
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int rtk_used = 0, rtk_seen = 0;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero(); // the map frame's origin: scan 0
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 700; ++k) {
+    const bool rtk = k >= 600;
+    const double sigma = rtk ? 0.02 : 1.5;
+    const Eigen::Vector3d truth(1.0 * k, 0, 0);
+    Eigen::Vector3d z = truth + Eigen::Vector3d(k < 100 ? 0.0 : 4.0, 0, 0);
+    z += sigma * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const io::Frame f = frameWithFix(0.1 * k, z, sigma);
+    const mp::PriorEstimate est = prior.predict(f);
+    if (k == 0)
+      p0 = est.T_map_scan.translation();
+    if (rtk) {
+      ++rtk_seen;
+      rtk_used += est.gnss ? 1 : 0;
     }
     Eigen::Isometry3d T = est.T_map_scan;
-    T.translation().y() += 0.5; // the registration drifts sideways
-    prior.update(f, est, T);
-  }
-}
-
-TEST(Prior, FloatFixJumpDoesNotMoveThePriorButRtkIncrementsDo)
-{
-  // Penalty mode, a fix every 0.4 s (one scan in 4): the platform stands, accelerates
-  // at 1 m/s^2 to 4 m/s along x, cruises. RTK float fixes (sigma 0.3 m per horizontal
-  // axis) with one multipath jump of 3.4 m that their covariance does not cover:
-  // handed to the prior as an increment it would start ICP 3.4 m off, beyond its 1 m
-  // correspondence distance. Gated against the constant-velocity motion the jump is
-  // rejected (constant velocity instead), and the next fix's increment is taken from
-  // the fix before the jump. The other increments, float or RTK, are followed through
-  // the acceleration. (An RTK fix 3.4 m off fails the position gate already.)
-  constexpr int kJump = 16;
-  for (const bool rtk : {false, true}) {
-    mp::MapperConfig config;
-    config.mode = mp::MapperMode::Penalty;
-    mp::Prior prior(config, io::Extrinsics());
-    io::GnssFix fix;
-    const double s = rtk ? 0.02 : 0.3;
-    fix.covariance = Eigen::Vector3d(s * s, s * s, 3 * s * s).asDiagonal();
-    io::Frame f;
-    double truth = 0.0, v = 0.0;
-    for (int k = 0; k < 22; ++k) {
-      if (k > 3) {
-        const double a = v < 4.0 ? 1.0 : 0.0;
-        truth += v * 0.4 + 0.5 * a * 0.16;
-        v += a * 0.4;
-      }
-      f.stamp = fix.stamp = 0.4 * k;
-      fix.position_enu
-          = Eigen::Vector3d(truth + (k == kJump && !rtk ? 3.4 : 0.0), 0, 0);
-      f.gnss = fix;
-      const mp::PriorEstimate est = prior.predict(f);
-      EXPECT_EQ(est.gnss_increment_rejected, k == kJump && !rtk)
-          << "scan " << k << " rtk " << rtk;
-      if (k > 0) {
-        EXPECT_EQ(est.translation_source,
-                  est.gnss_increment_rejected ? "constant-velocity" : "gnss-increment")
-            << "scan " << k << " rtk " << rtk;
-      }
-      // The prior stays within ICP's reach of the truth (its own output is fed back
-      // as the registered pose, so errors would accumulate).
-      EXPECT_NEAR(
-          est.T_map_scan.translation().x(), truth, k == kJump && !rtk ? 0.1 : 1e-9)
-          << "scan " << k << " rtk " << rtk;
-      prior.update(f, est, est.T_map_scan);
+    T.translation() = p0 + truth; // where the registration puts the scan in the map
+    offset = truth + Eigen::Vector3d(4.0, 0, 0) - T.translation();
+    if (k > 0) {
+      EXPECT_TRUE(prior.acceptsRegistration(
+          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
+          << "scan " << k;
     }
+    prior.update(f, est, T, kRegistration);
   }
-  mp::MapperConfig config;
-  config.prior_accel_sigma = 0.0;
-  EXPECT_THROW(config.validate(), std::invalid_argument);
-  config = mp::MapperConfig();
-  config.gnss_error_correlation_s = -1.0;
-  EXPECT_THROW(config.validate(), std::invalid_argument);
+  EXPECT_GE(rtk_used, rtk_seen - 3);
+  EXPECT_NEAR((prior.filter().mapOffset() - offset).norm(), 0.0, 0.1);
 }
-
-} // namespace
 
 TEST(HeadingOffset, FixedOffsetOfATrueHeadingImuIsNeverCorrected)
 {

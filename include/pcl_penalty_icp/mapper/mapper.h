@@ -234,6 +234,9 @@ private:
   double last_stamp_ = 0.0;
   std::size_t fallbacks_ = 0;
   std::size_t skipped_ = 0;
+  /// The last registration's covariance (rotation rad^2, scan origin m^2).
+  Eigen::Matrix3d C_rotation_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d C_position_ = Eigen::Matrix3d::Zero();
 };
 
 } // namespace mapper

@@ -134,6 +134,14 @@ struct MapperConfig
   /// (gnss_gate_sigmas) before it is rejected. 2 m/s^2 covers a snowmobile's throttle
   /// and braking (0.16 m at 0.4 s between scans).
   double prior_accel_sigma = 2.0;
+  double prior_initial_velocity_sigma = 5.0; // TEMP (moves to PriorConfig)
+  double prior_map_drift_sigma = 0.05;       // TEMP
+  double prior_imu_rotation_rate_sigma = 0.02; // TEMP
+  double prior_angular_accel_sigma = 1.0;      // TEMP
+  double prior_registration_sigma = 0.05;      // TEMP
+  double heading_observation_sigma = 0.02;     // TEMP
+  double heading_offset_walk = 0.002;          // TEMP
+  double prior_registration_rotation_sigma = 0.005; // TEMP
   /// s: time constant of the receiver's position error (multipath, atmosphere and
   /// float ambiguities drift over seconds to minutes). Two fixes dt apart have
   /// independent errors for dt >> tau and nearly equal ones for dt << tau, so the

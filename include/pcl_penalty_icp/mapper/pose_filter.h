@@ -57,9 +57,11 @@ public:
 
   explicit PoseFilter(const PoseFilterNoise& noise = PoseFilterNoise());
 
-  /** \brief Starts at p with covariance P_p; v = 0 (initial_velocity_sigma), b = 0
-   * (known: the map frame is defined by this start). */
-  void initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_p);
+  /** \brief Starts at p; v = 0 (initial_velocity_sigma), b = 0. With the offset state
+   * the map frame is attached to this first pose: p is exact and the first fix's
+   * covariance P_first is b's (where the map lies in the GNSS frame); without it
+   * P_first is p's. */
+  void initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_first);
   bool
   initialised() const
   {

@@ -1,153 +1,91 @@
 /**
  * \file prior.h
  * \brief The initial estimate of each scan (Babin et al., FSR 2019, section 3.3,
- *        step 1): the magnetometer heading offset from the GNSS track, and the
- *        prior pose from the GNSS translation increment and the IMU rotation change.
+ *        step 1), from one filter: position, velocity and the map's offset with a
+ *        covariance (PoseFilter), attitude from the IMU, one gate (MahalanobisGate)
+ *        for fixes and registrations, and a mode table saying what each mode uses.
  */
 #pragma once
 
 #include <pcl_penalty_icp/io/frame.h>
+#include <pcl_penalty_icp/mapper/heading_offset.h>
+#include <pcl_penalty_icp/mapper/mahalanobis_gate.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
+#include <pcl_penalty_icp/mapper/mode_table.h>
+#include <pcl_penalty_icp/mapper/pose_filter.h>
 
 #include <Eigen/Geometry>
 
 #include <optional>
 #include <string>
-#include <vector>
 
 namespace pcl_penalty_icp {
 namespace mapper {
-
-/** \brief Yaw (rad, ENU, from east) of the IMU's x axis (the platform's forward
- * axis) under R_world_imu. */
-double imuYaw(const Eigen::Quaterniond& R_world_imu);
-
-/** \brief Wraps an angle to (-pi, pi]. */
-double wrapAngle(double a);
-
-/** \brief Magnetometer heading offset delta, R_world_imu = Rz(delta) R_map_imu, from
- * the GNSS track while the platform moves forward.
- *
- * Each observation is one stretch of track at least `heading_track_segment` long
- * (longer when the fix is worse: at least 20 horizontal sigmas) driven faster than
- * `moving_speed`: delta_obs = imu yaw - track heading. The first
- * `heading_estimation_distance` metres of such track give the initial estimate (a
- * length-weighted circular mean); afterwards each observation corrects the offset by
- * `heading_correction_gain` (the IMU heading stays corrected while moving). Standing
- * still, slow motion, a fix worse than 0.1 m (RTK float or worse) or a gap over 2 s
- * restarts the stretch and corrects nothing. After the initial estimate, observations
- * more than 60 deg off (reversing) are ignored. */
-class HeadingOffsetEstimator
-{
-public:
-  explicit HeadingOffsetEstimator(const MapperConfig& config);
-
-  /** \brief Feeds one fix with the IMU orientation at its stamp. Returns true when
-   * the fix completed an observation. Fixes must come in stamp order (older ones are
-   * ignored). */
-  bool add(const io::GnssFix& fix, const Eigen::Quaterniond& R_world_imu);
-
-  bool
-  known() const
-  {
-    return known_;
-  }
-  /** \brief delta (rad); 0 while unknown. */
-  double
-  offset() const
-  {
-    return offset_;
-  }
-  /** \brief Sets a known offset (e.g. estimated beforehand); later observations
-   * still correct it unless `fixed` (a true-heading IMU: INS, OXTS), which makes
-   * add() ignore every fix. */
-  void setOffset(double delta, bool fixed = false);
-  /** \brief m of forward track used so far. */
-  double
-  distanceUsed() const
-  {
-    return distance_used_;
-  }
-  std::size_t
-  observations() const
-  {
-    return observations_;
-  }
-
-private:
-  MapperConfig config_;
-  bool known_ = false;
-  bool fixed_ = false;
-  double offset_ = 0.0;
-  double sum_sin_ = 0.0, sum_cos_ = 0.0;
-  double distance_used_ = 0.0;
-  std::size_t observations_ = 0;
-  std::optional<io::GnssFix> anchor_;
-  double anchor_yaw_ = 0.0;
-  double last_stamp_ = -1e300;
-};
-
-/** \brief Runs the estimator over whole streams (the IMU orientation interpolated at
- * each fix, fixes outside the IMU time span skipped). Returns the offset once
- * `heading_estimation_distance` of forward track was seen, nullopt otherwise. With
- * `keep_correcting` the offset returned is the one at the end of the streams. */
-std::optional<double> estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
-                                            const std::vector<io::ImuSample>& imu,
-                                            const MapperConfig& config,
-                                            bool keep_correcting = false);
 
 /** \brief What the prior knows about one scan. */
 struct PriorEstimate
 {
   Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
-  /// The fix to use as a penalty (valid status, passed the gate), if any.
+  /// m^2: covariance of the predicted scan origin (after this scan's fix, if any).
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+  /// rad: 1-sigma per axis of the predicted attitude.
+  double rotation_sigma = 0.0;
+  /// The fix to use as a penalty (usable, inside the gate or accepted on evidence).
   std::optional<io::GnssFix> gnss;
   /// Absolute IMU attitude of the scan frame in the map frame (heading corrected).
   std::optional<Eigen::Quaterniond> R_map_scan_imu;
-  std::string
-      translation_source; ///< "gnss", "gnss-increment", "constant-velocity", "none"
+  std::string translation_source; ///< "gnss" (the fix updated it), "filter", "none"
   std::string rotation_source; ///< "imu", "imu-increment", "constant-velocity", "none"
   bool gnss_rejected = false;  ///< a fix was there but failed the gate
-  /// The fix failed the gate but was accepted after gnss_gate_max_rejections in a row.
+  /// The fix failed the gate but the rejections before it agreed with it (the
+  /// prediction, not the receiver, was off): accepted on evidence.
   bool gnss_reacquired = false;
-  /// The fix's translation increment disagreed with the constant-velocity motion
-  /// (beyond gnss_gate_sigmas): the prior kept constant velocity.
-  bool gnss_increment_rejected = false;
+  /// Mahalanobis distance^2 of the fix's innovation (-1: no fix).
+  double gnss_mahalanobis_squared = -1.0;
 };
 
-/** \brief Predicts each scan's pose from the previous estimate, GNSS and IMU.
+/** \brief Predicts each scan's pose and keeps the filter of all modes.
  *
- * In `Prior` mode the pose is absolute: position from the fix (antenna minus the
- * lever arm), attitude from the IMU with the corrected heading. In the ICP modes it
- * is the last estimate moved by the GNSS translation increment (both fixes good:
- * sigma_h <= prior_gnss_max_sigma, at most 1 s apart) and turned by the IMU rotation
- * change; without them, constant velocity. An increment that disagrees with the
- * constant-velocity motion beyond gnss_gate_sigmas (covariances: the two fixes',
- * decorrelated over MapperConfig::gnss_error_correlation_s, and an unpredicted
- * acceleration MapperConfig::prior_accel_sigma) is a jump the platform cannot have
- * made: a multipath outlier the receiver's covariance does not cover, or a float fix
- * turning RTK. It is not handed to ICP as a start metres off; constant velocity is
- * used instead, and the fix does not become the next increment's anchor.
- *
- * The gate (MapperConfig::gnss_gate_sigmas) compares a fix with the predicted antenna
- * position; in Baseline mode, whose map is not tied to ENU, with the last accepted fix
- * moved by the predicted motion since then. */
+ * Per scan: the filter (PoseFilter) predicts position and velocity to the stamp
+ * (F1, F2); the attitude is the IMU's (the IMU rotation change applied to the last
+ * registered attitude in the registering modes, the absolute IMU attitude otherwise)
+ * or, without an IMU, the last attitude turned at the last angular velocity. A usable
+ * fix, its covariance scaled by gnss_covariance_scale, goes through the gate and, if
+ * inside (or accepted on evidence), updates the filter (F3) and becomes the penalty.
+ * After registration the mapper asks the same gate whether the registered pose fits
+ * the prediction (acceptsRegistration) and gives it to update(), which updates the
+ * filter with it (F4). Which measurements a mode uses is its row of kModeTable:
+ * prior mode is this filter without registrations. Every fix of every grade is used
+ * through its covariance; none is dropped for being imprecise. */
 class Prior
 {
 public:
+  /** \throws std::invalid_argument for an invalid gate setting. */
   Prior(const MapperConfig& config, const io::Extrinsics& extrinsics);
 
   /** \brief Prediction for `frame` (also feeds the heading estimator). */
   PriorEstimate predict(const io::Frame& frame);
 
-  /** \brief The final pose of the scan last predicted. */
+  /** \brief The registered pose T against the prediction, in the one gate: the scan
+   * origin's innovation with S = filter covariance + C_position (F4) and the
+   * rotation's, log(R_T R_prior^T) in the map frame, with S = rotation_sigma^2 I +
+   * C_rotation. Both must be inside; `why` gets the distances when they are not. */
+  bool acceptsRegistration(const PriorEstimate& prior,
+                           const Eigen::Isometry3d& T,
+                           const Eigen::Matrix3d& C_rotation,
+                           const Eigen::Matrix3d& C_position,
+                           std::string* why = nullptr) const;
+
+  /** \brief The final pose of the scan last predicted. With `registration` (its
+   * position covariance) the filter is updated with T (F4); without (prior mode, a
+   * fallback), T is the prediction and the filter keeps its state. */
   void update(const io::Frame& frame,
               const PriorEstimate& prior,
-              const Eigen::Isometry3d& T);
+              const Eigen::Isometry3d& T,
+              const std::optional<Eigen::Matrix3d>& registration = std::nullopt);
 
-  /** \brief The fixes given so far were in a map frame that has since moved by
-   * `delta` in ENU (the map's offset grew by delta): the fix kept as the anchor of the
-   * GNSS increment moves by -delta with them. */
+  /** \brief The map frame moved by `delta` in ENU (the map's offset grew by delta):
+   * the fixes, given in the map frame, move by -delta. */
   void shiftFixes(const Eigen::Vector3d& delta);
 
   /** \brief The motion between the last two poses given to update(), T_{k-2}^-1
@@ -173,35 +111,28 @@ public:
   {
     return heading_;
   }
+  const PoseFilter&
+  filter() const
+  {
+    return filter_;
+  }
 
 private:
   Eigen::Quaterniond mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const;
-  bool goodForIncrement(const io::GnssFix& fix) const;
-  bool incrementAgreesWithMotion(const Eigen::Vector3d& t_cv,
-                                 const Eigen::Vector3d& t_gnss,
-                                 const Eigen::Matrix3d& C_increment,
-                                 double dt) const;
 
   MapperConfig config_;
+  ModeRow row_;
   io::Extrinsics extrinsics_;
   Eigen::Quaterniond R_imu_scan_;
   HeadingOffsetEstimator heading_;
+  PoseFilter filter_;
+  MahalanobisGate gate_;
   std::size_t frames_ = 0;
   double last_stamp_ = 0.0;
   Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_delta_ = Eigen::Isometry3d::Identity(); ///< T_{k-2}^-1 T_{k-1}
   double last_dt_ = 0.0;
   std::optional<Eigen::Quaterniond> last_imu_;
-  // Anchor of the GNSS increment: the last good fix and the pose estimated then.
-  std::optional<io::GnssFix> anchor_fix_;
-  Eigen::Isometry3d anchor_pose_ = Eigen::Isometry3d::Identity();
-  double last_accepted_fix_stamp_ = -1e300;
-  // The last accepted fix and the pose estimated then (the baseline's gate).
-  std::optional<io::GnssFix> last_fix_;
-  Eigen::Isometry3d last_fix_pose_ = Eigen::Isometry3d::Identity();
-  double last_accepted_sigma_ = 0.0; ///< m, sqrt(trace) of the last accepted fix
-  int rejected_in_row_
-      = 0; ///< usable fixes that failed the gate since the last accepted
 };
 
 } // namespace mapper
