@@ -3,6 +3,7 @@
 add_library(pcl_penalty_icp
   penalty.cpp
   robust_kernel.cpp
+  weighting.cpp
   normal_equations.cpp
   flann_kd_tree.cpp
   target_gaussians.cpp
