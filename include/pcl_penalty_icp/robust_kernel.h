@@ -21,7 +21,8 @@ enum class RobustKernelType {
  *
  * The residual r the kernel sees is dimensionless: the correspondence's residual in
  * units of its own standard deviation (sqrt(s) |e^T n_1| in point-to-plane mode,
- * sqrt(e^T W^-1 e) in the Gaussian modes). */
+ * |e^T n_1| / sqrt(l_1 + sigma_r^2) under Weighting::Information, sqrt(e^T W^-1 e) in
+ * the Gaussian modes). */
 struct RobustKernel
 {
   RobustKernelType type = RobustKernelType::None;

@@ -11,38 +11,74 @@
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
 #include <pcl_penalty_icp/target_gaussians.h>
+#include <pcl_penalty_icp/weighting.h>
 
 #include <pcl/registration/transformation_estimation.h>
 
+#include <cstdint>
+#include <tuple>
+
 namespace pcl_penalty_icp {
 
-/** \brief Per-step diagnostics of the estimator (the last call). */
+/** \brief Per-step diagnostics of the estimator (the last call).
+ *
+ * The Hessian H = sum w J^T J of the accumulated terms, parametrised as in
+ * NormalEquations: [rotation (rad) about `centre`; translation (m)]. Under
+ * Weighting::Information it is the Gauss-Newton information matrix of the pose (units
+ * m^-2, rad^-2 and m^-1 rad^-1 off the diagonal blocks), so its inverse is a pose
+ * covariance; under Weighting::Paper it is normalised (the 1/M and 1/K of eq. 4) and
+ * its scale is arbitrary. The costs are those of the weighting in use. */
 struct EstimateDiagnostics
 {
-  Matrix6d hessian
-      = Matrix6d::Zero(); ///< normalised, parametrisation of NormalEquations
+  Matrix6d hessian = Matrix6d::Zero();              ///< H, see above
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(); ///< linearisation centre c
-  double cost = 0.0;         ///< J of eq. 4 / eq. 7 before the step
-  double point_cost = 0.0;   ///< (1/M) part
-  double penalty_cost = 0.0; ///< (1/K) part
-  /** \brief The robust objective before the step: (1/M) sum 2 rho(r_m) (the kernel's
-   * cost, = point_cost without a kernel) + penalty_cost. Unlike `cost` (IRLS-weighted
-   * squares) it is the function the iterations minimise, so its change from one
-   * iteration to the next is comparable (PenaltyIterativeClosestPoint's stop rule). */
+  /** \brief J before the step: eq. 4 / eq. 7 (Paper) or the Information cost. */
+  double cost = 0.0;
+  /** \brief The point term: (1/M) sum (Paper), (N_eff/M) sum (Information). */
+  double point_cost = 0.0;
+  /** \brief The penalty term: (1/K) sum (Paper), sum (Information). */
+  double penalty_cost = 0.0;
+  /** \brief The robust objective before the step: the point term with the kernel's
+   * 2 rho(r_m) in place of the squared residuals ((1/M) sum 2 rho(r_m) under Paper,
+   * (N_eff/M) sum 2 rho(r_m) under Information; = point_cost without a kernel) +
+   * penalty_cost. Unlike `cost` (IRLS-weighted squares) it is the function the
+   * iterations minimise, so its change from one iteration to the next is comparable
+   * (PenaltyIterativeClosestPoint's stop rule). */
   double objective = 0.0;
   std::size_t correspondences = 0; ///< M actually used
-  std::size_t penalties = 0;       ///< K
-  int rank = 0;                    ///< constrained directions of the step
+  /** \brief N_eff: under Weighting::Information with a correlation length > 0, the
+   * number of distinct cells of the used correspondences' target points; otherwise
+   * (no deflation, or Weighting::Paper) = correspondences. */
+  std::size_t effective_correspondences = 0;
+  std::size_t penalties = 0; ///< K
+  int rank = 0;              ///< constrained directions of the step
 };
 
 /** \brief TransformationEstimation for the point-to-Gaussian cost with penalties.
  *
- * Minimises (eq. 4 / eq. 7)
+ * Under Weighting::Paper (the default) it minimises (eq. 4 / eq. 7)
  * \f[ J = \frac{1}{M}\sum_m w_m\, c_m(e_m) + \frac{1}{K}\sum_k e_k^T W_k^{-1} e_k \f]
  * where c_m = s (e^T n_1)^2 (PointToPlane), e^T W^-1 e with the target Gaussian
- * (PointToGaussian) or with W = Sigma_q + R Sigma_p R^T (GaussianToGaussian); every
- * term is decomposed into point-to-plane rows (eq. 3) and accumulated, in double, into
- * one NormalEquations. Each call performs one linearised step (like PCL's
+ * (PointToGaussian) or with W = Sigma_q + R Sigma_p R^T (GaussianToGaussian).
+ *
+ * Under Weighting::Information every term carries its own variance and the sums are
+ * not normalised (issue #13): in PointToPlane mode
+ * \f[ J = \frac{N_{eff}}{M}\sum_m w_m
+ *         \frac{(e_m^T n_{1,m})^2}{l_{1,m} + \sigma_r^2}
+ *         + \sum_k e_k^T W_k^{-1} e_k \f]
+ * with l_1 the target Gaussian's smallest eigenvalue (the plane-thickness variance;
+ * 1/s for a Gaussian from the target's normal) and sigma_r the scan's range noise
+ * (InformationWeighting::range_sigma); the robust kernel sees
+ * r = |e^T n_1| / sqrt(l_1 + sigma_r^2). PointToGaussian uses
+ * W = Sigma_q + sigma_r^2 I, GaussianToGaussian W = Sigma_q + R Sigma_p R^T unchanged
+ * (the source Gaussian already carries the scan's noise). N_eff / M deflates the point
+ * term for the correlation of neighbouring correspondences: N_eff is the number of
+ * distinct cells floor(q / L) (L = InformationWeighting::correlation_length) holding
+ * the target points q of the M correspondences used (N_eff = M for L <= 0). The
+ * Gauss-Newton Hessian is then the information matrix of the pose.
+ *
+ * Every term is decomposed into point-to-plane rows (eq. 3) and accumulated, in
+ * double, into one NormalEquations. Each call performs one linearised step (like PCL's
  * TransformationEstimationPointToPlaneLLS); the ICP loop iterates.
  *
  * The estimator only sees the transformed source. Side data is passed through setters
@@ -51,8 +87,9 @@ struct EstimateDiagnostics
  * frame), optional per-source-point weights, the penalties and the current absolute
  * transform T_map_scan (which maps the original source onto the transformed one).
  *
- * Terms are summed over fixed blocks of pairs merged in block order, so the result is
- * the same for any thread count (setParallelism).
+ * Terms are summed over fixed blocks of pairs merged in block order, and N_eff is
+ * counted from per-block sorted cell keys merged at the end, so the result is the same
+ * for any thread count (setParallelism).
  *
  * Without target Gaussians, PointToPlane mode uses the target's normal_x/y/z fields
  * when PointTarget has them. Correspondences whose Gaussian is invalid, or with
@@ -106,9 +143,17 @@ public:
                                    const pcl::Correspondences& correspondences,
                                    Matrix4& transformation_matrix) const override;
 
-  /** \brief The cost J of eq. 4 / eq. 7 after applying the increment `T_increment` to
-   * the (transformed) source and to the penalties, for the same correspondences,
-   * without taking a step (for Jacobian checks and tests). */
+  /** \brief Accumulates the terms at the current (transformed) source and penalties,
+   * for the given correspondences, without taking a step: the Hessian, costs and rank
+   * of the current pose (also kept as getLastDiagnostics()). */
+  const EstimateDiagnostics&
+  evaluate(const PointCloudSource& cloud_src,
+           const PointCloudTarget& cloud_tgt,
+           const pcl::Correspondences& correspondences) const;
+
+  /** \brief The cost J (of the weighting in use) after applying the increment
+   * `T_increment` to the (transformed) source and to the penalties, for the same
+   * correspondences, without taking a step (for Jacobian checks and tests). */
   double computeCost(const PointCloudSource& cloud_src,
                      const PointCloudTarget& cloud_tgt,
                      const pcl::Correspondences& correspondences,
@@ -125,8 +170,33 @@ public:
   {
     return mode_;
   }
+  /** \brief Weighting::Paper (default: eq. 4 / eq. 7) or Weighting::Information. */
+  void
+  setWeighting(Weighting weighting)
+  {
+    weighting_ = weighting;
+  }
+  Weighting
+  getWeighting() const
+  {
+    return weighting_;
+  }
+  /** \brief The noise model of Weighting::Information; throws std::invalid_argument
+   * (InformationWeighting::validate) and keeps the previous one for invalid values. */
+  void
+  setInformationWeighting(const InformationWeighting& information)
+  {
+    information.validate();
+    information_ = information;
+  }
+  const InformationWeighting&
+  getInformationWeighting() const
+  {
+    return information_;
+  }
   /** \brief s of eq. 7 (m^-2), the inverse variance of a point's distance to its
-   * plane. Default 1/0.03^2. Used in PointToPlane mode only. */
+   * plane. Default 1/0.03^2. Used in PointToPlane mode under Weighting::Paper, and as
+   * l_1 = 1/s of the Gaussians made from target normals. */
   void
   setScale(double s)
   {
@@ -230,7 +300,23 @@ protected:
   static void makePairs(const pcl::Correspondences& correspondences,
                         std::vector<Pair>& pairs);
 
-  /** \brief Builds the normalised normal equations for the given pairs. */
+  /** \brief Key of a cell of size InformationWeighting::correlation_length. */
+  struct CellKey
+  {
+    std::int64_t x, y, z;
+    bool
+    operator<(const CellKey& o) const
+    {
+      return std::tie(x, y, z) < std::tie(o.x, o.y, o.z);
+    }
+    bool
+    operator==(const CellKey& o) const
+    {
+      return x == o.x && y == o.y && z == o.z;
+    }
+  };
+
+  /** \brief Builds the normal equations of the weighting in use for the given pairs. */
   NormalEquations accumulate(const PointCloudSource& src,
                              const PointCloudTarget& tgt,
                              const std::vector<Pair>& pairs,
@@ -247,6 +333,8 @@ protected:
   bool targetGaussian(const PointCloudTarget& tgt, int i, PointGaussian& g) const;
 
   CostMode mode_ = CostMode::PointToPlane;
+  Weighting weighting_ = Weighting::Paper;
+  InformationWeighting information_;
   double scale_ = 1.0 / (0.03 * 0.03);
   RobustKernel kernel_;
   PointGaussiansConstPtr target_gaussians_;
@@ -264,6 +352,10 @@ protected:
   mutable std::vector<NormalEquations> partial_;
   mutable std::vector<std::size_t> partial_used_;
   mutable std::vector<double> partial_objective_;
+  /// Cell keys of the used correspondences (Information with deflation): block b
+  /// writes from b * block on, sorted and unique per block, then merged.
+  mutable std::vector<CellKey> cell_keys_;
+  mutable std::vector<std::size_t> partial_cells_;
 };
 
 #ifndef PCL_PENALTY_ICP_NO_EXTERN_TEMPLATES

@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pcl_penalty_icp {
@@ -83,14 +84,23 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
       centre /= static_cast<double>(np);
   }
 
-  // Fixed blocks merged in order: the sum does not depend on thread scheduling.
+  const bool information = weighting_ == Weighting::Information;
+  const double range_var = information_.range_sigma * information_.range_sigma;
+  // Information: N_eff counts the cells floor(q / L) of the used target points.
+  const bool deflate = information && information_.correlation_length > 0.0;
+  const double cell_size = information_.correlation_length;
   const double sqrt_s = std::sqrt(scale_);
+  // Fixed blocks merged in order: the sum does not depend on thread scheduling.
   const auto n_pairs = static_cast<std::ptrdiff_t>(pairs.size());
   const std::ptrdiff_t block = 4096;
   const std::ptrdiff_t n_blocks = (n_pairs + block - 1) / block;
   partial_.assign(n_blocks, NormalEquations(centre));
   partial_used_.assign(n_blocks, 0);
   partial_objective_.assign(n_blocks, 0.0);
+  if (deflate) {
+    cell_keys_.resize(pairs.size());
+    partial_cells_.assign(n_blocks, 0);
+  }
   // A parallel region costs a thread wake-up, which on a loaded machine can take a
   // scheduler time slice (measured ~5 ms per region, 2 cores, load 5): more than the
   // whole sum for a few thousand pairs (~1 ms). Threads only for large sums
@@ -125,23 +135,37 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         const Eigen::Vector3d e = q - p;
         const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
         if (mode_ == CostMode::PointToPlane) {
-          // eq. 7: s w (e^T n1)^2
+          // Paper, eq. 7: s w (e^T n1)^2. Information: w (e^T n1)^2 / (l1 + sigma_r^2),
+          // the variance of the target point's distance to its plane plus the range
+          // noise of the scan point.
           const Eigen::Vector3d n1 = N.col(0);
-          const double r = sqrt_s * std::abs(n1.dot(e));
+          const double inv_var
+              = information ? 1.0 / (static_cast<double>(g.eigenvalues(0)) + range_var)
+                            : scale_;
+          const double sqrt_inv_var = information ? std::sqrt(inv_var) : sqrt_s;
+          const double r = sqrt_inv_var * std::abs(n1.dot(e));
           const double w = uw * kernel_.weight(r);
-          if (local.addTerm(p, q, n1, w * scale_))
+          if (local.addTerm(p, q, n1, w * inv_var))
             local_objective += 2.0 * uw * kernel_.rho(r);
         } else {
           Eigen::Matrix3d info; // W^-1
           if (mode_ == CostMode::GaussianToGaussian) {
-            // W = Sigma_q + R Sigma_p R^T (eq. 3), both positive definite.
+            // W = Sigma_q + R Sigma_p R^T (eq. 3), both positive definite; the same
+            // under Information (Sigma_p already carries the scan's noise).
             Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
             if (source_gaussians_
                 && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
                 && (*source_gaussians_)[pr.src].valid)
               Sp = (*source_gaussians_)[pr.src].covariance();
             info = (g.covariance() + R_abs * Sp * R_abs.transpose()).inverse();
-          } else
+          } else if (information) // W = Sigma_q + sigma_r^2 I
+            info = N
+                   * (g.eigenvalues.cast<double>().array() + range_var)
+                         .inverse()
+                         .matrix()
+                         .asDiagonal()
+                   * N.transpose();
+          else
             info = N * g.eigenvalues.cast<double>().cwiseInverse().asDiagonal()
                    * N.transpose();
           // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i, the three rows at once.
@@ -153,7 +177,21 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
             continue;
           local_objective += 2.0 * uw * kernel_.rho(std::sqrt(m2));
         }
+        if (deflate) {
+          // Cells of the target point: independent of the pose, so N_eff does not
+          // change with the increment for given correspondences.
+          const auto cell = [&](double v) {
+            return static_cast<std::int64_t>(
+                std::clamp(std::floor(v / cell_size), -9.0e18, 9.0e18));
+          };
+          cell_keys_[b * block + local_used] = {cell(q.x()), cell(q.y()), cell(q.z())};
+        }
         ++local_used;
+      }
+      if (deflate) {
+        const auto first = cell_keys_.begin() + b * block;
+        std::sort(first, first + local_used);
+        partial_cells_[b] = std::unique(first, first + local_used) - first;
       }
     });
   }
@@ -167,12 +205,35 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
     objective += partial_objective_[b];
   }
 
-  // eq. 4: (1/M) sum over points + (1/K) sum over penalties.
-  if (used > 0)
-    points.scale(1.0 / static_cast<double>(used));
+  std::size_t effective = used;
+  if (deflate) {
+    // Each block's distinct cells, moved to the front in block order, then the cells
+    // distinct over all blocks (a cell can span blocks).
+    auto out = cell_keys_.begin();
+    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
+      const auto first = cell_keys_.begin() + b * block;
+      out = std::copy(first, first + partial_cells_[b], out);
+    }
+    std::sort(cell_keys_.begin(), out);
+    effective = std::unique(cell_keys_.begin(), out) - cell_keys_.begin();
+  }
+  if (information) {
+    // (N_eff / M) sum over points (no 1/M: each correspondence weighs with its own
+    // variance, deflated for the correlation of neighbouring correspondences).
+    const double f
+        = used > 0 ? static_cast<double>(effective) / static_cast<double>(used) : 0.0;
+    if (effective != used)
+      points.scale(f);
+    diag.objective = f * objective;
+  } else {
+    // eq. 4: (1/M) sum over points + (1/K) sum over penalties.
+    if (used > 0)
+      points.scale(1.0 / static_cast<double>(used));
+    diag.objective = used > 0 ? objective / static_cast<double>(used) : 0.0;
+  }
   diag.point_cost = points.cost();
-  diag.objective = used > 0 ? objective / static_cast<double>(used) : 0.0;
   diag.correspondences = used;
+  diag.effective_correspondences = effective;
 
   NormalEquations pens(centre);
   std::size_t K = 0;
@@ -192,7 +253,9 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
       ++K;
     }
   }
-  if (K > 0)
+  // Paper: (1/K) sum (eq. 4). Information: summed, each penalty an independent
+  // measurement with its own covariance.
+  if (K > 0 && !information)
     pens.scale(1.0 / static_cast<double>(K));
   diag.penalty_cost = pens.cost();
   diag.objective += diag.penalty_cost;
@@ -316,6 +379,22 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
 {
   makePairs(correspondences, pairs_);
   estimate(cloud_src, cloud_tgt, pairs_, transformation_matrix);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+const EstimateDiagnostics&
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::evaluate(
+    const PointCloudSource& cloud_src,
+    const PointCloudTarget& cloud_tgt,
+    const pcl::Correspondences& correspondences) const
+{
+  makePairs(correspondences, pairs_);
+  EstimateDiagnostics diag;
+  const NormalEquations ne
+      = accumulate(cloud_src, cloud_tgt, pairs_, Eigen::Matrix4d::Identity(), diag);
+  ne.solve(degeneracy_threshold_, &diag.rank);
+  last_ = diag;
+  return last_;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
