@@ -8,9 +8,11 @@
 
 #include <pcl_penalty_icp/correspondence_estimation_omp.h>
 #include <pcl_penalty_icp/penalty.h>
+#include <pcl_penalty_icp/pose_covariance.h>
 #include <pcl_penalty_icp/robust_kernel.h>
 #include <pcl_penalty_icp/target_gaussians.h>
 #include <pcl_penalty_icp/transformation_estimation_point_to_gaussian.h>
+#include <pcl_penalty_icp/weighting.h>
 
 #include <pcl/registration/icp.h>
 
@@ -170,6 +172,32 @@ public:
   {
     return mode_;
   }
+  /** \brief Weighting::Paper (the default: eq. 4 / eq. 7, normalised) or
+   * Weighting::Information (each term with its own variance, summed; the final Hessian
+   * is then the pose's information matrix), for the built-in estimator. */
+  void
+  setWeighting(Weighting weighting)
+  {
+    weighting_ = weighting;
+  }
+  Weighting
+  getWeighting() const
+  {
+    return weighting_;
+  }
+  /** \brief The noise model of Weighting::Information; throws std::invalid_argument
+   * (InformationWeighting::validate) and keeps the previous one for invalid values. */
+  void
+  setInformationWeighting(const InformationWeighting& information)
+  {
+    information.validate();
+    information_ = information;
+  }
+  const InformationWeighting&
+  getInformationWeighting() const
+  {
+    return information_;
+  }
   /** \brief s of eq. 7 (m^-2); 0 (the default) picks 1 / medianPlaneVariance() of the
    * target Gaussians, the inverse squared plane thickness of the map. */
   void
@@ -223,8 +251,17 @@ public:
     min_target_points_ = n;
   }
 
-  /** \brief The normalised 6x6 Hessian of the last iteration, parametrised as
-   * [rotation (rad) about getFinalHessianCentre(); translation (m)]. */
+  /** \brief The 6x6 Hessian at the final pose, with the correspondences found at that
+   * pose (the built-in estimator's EstimateDiagnostics::hessian), parametrised as
+   * [rotation (rad) about getFinalHessianCentre(); translation (m)]. Under
+   * Weighting::Information it is the information matrix of the pose; under
+   * Weighting::Paper it is normalised (eq. 4) and its scale arbitrary. When the loop
+   * ends after a step (PCL's criteria), align() searches the correspondences once more
+   * at the final pose for it (the stop rule returns a pose whose Hessian it has). Zero
+   * when the
+   * estimator was replaced, and after an align() that failed before its first
+   * estimate; after one that ran out of correspondences, the Hessian of its last
+   * estimate. */
   const Matrix6d&
   getFinalHessian() const
   {
@@ -234,6 +271,31 @@ public:
   getFinalHessianCentre() const
   {
     return final_hessian_centre_;
+  }
+  /** \brief The 6x6 covariance of the final pose, poseCovariance(getFinalHessian()):
+   * [rotation (rad) about getFinalHessianCentre(); translation (m)], the increment x
+   * of NormalEquations that would take the final pose to the true one
+   * (T_true = incrementToTransform(x, c) T_final). Directions without information get
+   * kUnconstrainedVariance (1e6 m^2, see poseCovariance), never NaN. Only meaningful
+   * under Weighting::Information (and as good as its noise model); under
+   * Weighting::Paper the Hessian is normalised and this is returned all the same, with
+   * an arbitrary scale. */
+  Matrix6d
+  getPoseCovariance() const
+  {
+    return poseCovariance(final_hessian_);
+  }
+  /** \brief The 3x3 covariance (m^2, map frame) of the scan origin at the final pose,
+   * i.e. of the sensor position o = T_final (0, 0, 0):
+   * pointCovariance(getPoseCovariance(), c, o), J = [-[o - c]_x, I]. Same caveats as
+   * getPoseCovariance(). */
+  Eigen::Matrix3d
+  getPositionCovariance() const
+  {
+    const Eigen::Vector3d origin
+        = this->final_transformation_.template topRightCorner<3, 1>()
+              .template cast<double>();
+    return pointCovariance(getPoseCovariance(), final_hessian_centre_, origin);
   }
   /** \brief One record per iteration of the last align(). */
   const std::vector<IterationRecord>&
@@ -317,6 +379,8 @@ protected:
   GaussianEstimationParams gaussian_params_;
   pcl::shared_ptr<Penalties> penalties_;
   CostMode mode_ = CostMode::PointToPlane;
+  Weighting weighting_ = Weighting::Paper;
+  InformationWeighting information_;
   double scale_ = 0.0;
   double effective_scale_ = 0.0;
   double median_l1_ = 0.0;                  ///< of median_l1_source_

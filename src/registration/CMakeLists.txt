@@ -5,6 +5,7 @@ add_library(pcl_penalty_icp
   robust_kernel.cpp
   weighting.cpp
   normal_equations.cpp
+  pose_covariance.cpp
   flann_kd_tree.cpp
   target_gaussians.cpp
   transformation_estimation_point_to_gaussian.cpp

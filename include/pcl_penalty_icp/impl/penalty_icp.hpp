@@ -181,6 +181,8 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
   if (!estimator_ || transformation_estimation_ != estimator_)
     return; // the caller replaced the estimator: nothing of ours to configure
   estimator_->setCostMode(mode_);
+  estimator_->setWeighting(weighting_);
+  estimator_->setInformationWeighting(information_);
   estimator_->setScale(effective_scale_);
   estimator_->setRobustKernel(kernel_);
   estimator_->setTargetGaussians(target_gaussians_);
@@ -297,20 +299,13 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
   else
     convergence_criteria_->setRotationThreshold(1.0 - transformation_epsilon_);
 
-  using CC = pcl::registration::DefaultConvergenceCriteria<Scalar>;
-  double previous_objective = std::numeric_limits<double>::infinity();
-  Matrix4 previous_pose = final_transformation_;
-  Matrix6d previous_hessian = final_hessian_;
-  Eigen::Vector3d previous_centre = final_hessian_centre_;
-  do {
+  // 1. correspondences on the transformed source, 2. rejectors, chained
+  const auto match = [&] {
     pcl::PCLPointCloud2::Ptr input_transformed_blob;
     if (need_source_blob_) {
       input_transformed_blob.reset(new pcl::PCLPointCloud2);
       pcl::toPCLPointCloud2(*input_transformed, *input_transformed_blob);
     }
-    previous_transformation_ = transformation_;
-
-    // 1. correspondences on the transformed source
     correspondence_estimation_->setInputSource(input_transformed);
     correspondence_estimation_->setIndicesSource(finite);
     if (correspondence_estimation_->requiresSourceNormals())
@@ -322,7 +317,6 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
       correspondence_estimation_->determineCorrespondences(*correspondences_,
                                                            corr_dist_threshold_);
 
-    // 2. rejectors, chained
     pcl::CorrespondencesPtr temp;
     if (!correspondence_rejectors_.empty())
       temp.reset(new pcl::Correspondences(*correspondences_));
@@ -337,6 +331,19 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
       if (i < correspondence_rejectors_.size() - 1)
         *temp = *correspondences_;
     }
+  };
+
+  using CC = pcl::registration::DefaultConvergenceCriteria<Scalar>;
+  double previous_objective = std::numeric_limits<double>::infinity();
+  Matrix4 previous_pose = final_transformation_;
+  Matrix6d previous_hessian = final_hessian_;
+  Eigen::Vector3d previous_centre = final_hessian_centre_;
+  // Whether final_hessian_ belongs to final_transformation_ (the stop rule returns
+  // the previous pose with its Hessian; a step leaves the Hessian one pose behind).
+  bool hessian_at_final_pose = false;
+  do {
+    previous_transformation_ = transformation_;
+    match();
 
     // 3. minimum count
     if (correspondences_->size() < min_number_correspondences_) {
@@ -385,6 +392,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
       final_hessian_centre_ = previous_centre;
       convergence_criteria_->setConvergenceState(CC::CONVERGENCE_CRITERIA_REL_MSE);
       converged_ = true;
+      hessian_at_final_pose = true;
       break;
     }
     previous_objective = rec.objective;
@@ -410,6 +418,21 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     converged_ = static_cast<bool>(*convergence_criteria_);
   } while (convergence_criteria_->getConvergenceState()
            == CC::CONVERGENCE_CRITERIA_NOT_CONVERGED);
+
+  // 7. The Hessian at the final pose with the correspondences of that pose (the last
+  // estimate's is that of the pose before its step): what getPoseCovariance() needs.
+  // Not after a failure (too few correspondences), nor with a replaced estimator.
+  if (transformation_estimation_ == estimator_ && !hessian_at_final_pose
+      && nr_iterations_ > 0 && final_transformation_.allFinite()
+      && convergence_criteria_->getConvergenceState()
+             != CC::CONVERGENCE_CRITERIA_NO_CORRESPONDENCES) {
+    match();
+    estimator_->setCurrentTransformation(final_transformation_.template cast<double>());
+    const EstimateDiagnostics& d
+        = estimator_->evaluate(*input_transformed, *target_, *correspondences_);
+    final_hessian_ = d.hessian;
+    final_hessian_centre_ = d.centre;
+  }
 
   if (!final_transformation_.allFinite()) {
     PCL_ERROR("[pcl_penalty_icp::%s::computeTransformation] Diverged to a non-finite "
