@@ -6,6 +6,7 @@ ppi_add_test(test_transformation_estimation test_transformation_estimation.cpp L
 ppi_add_test(test_penalty_icp test_penalty_icp.cpp LIBS ${CORE})
 ppi_add_test(test_target_search test_target_search.cpp LIBS ${CORE})
 ppi_add_test(test_real_pairs test_real_pairs.cpp LIBS ${CORE})
+ppi_add_test(test_weighting test_weighting.cpp LIBS ${CORE})
 
 # The installed package works for a downstream project (find_package + link).
 add_test(NAME install_and_consume
