@@ -53,9 +53,18 @@ struct InformationWeighting
    * distinct cells among the M correspondences used. <= 0: no deflation (every
    * correspondence independent, N_eff = M). */
   double correlation_length = 1.5;
+  /** \brief m: the smallest 1-sigma the registration's translation can have. Errors
+   * that every correspondence shares (the map's own blur and drift, residual motion
+   * distortion, the voxel grids) bound the precision of a whole registration, however
+   * many independent returns it has: the point term is scaled down so that its best
+   * constrained translation direction has at most 1 / registration_sigma^2 of
+   * information, keeping the ratios between directions (a degenerate direction stays
+   * free). 0: no floor. */
+  double registration_sigma = 0.0;
 
   /** \brief Throws std::invalid_argument naming the field unless range_sigma is
-   * finite, > 0 and <= 10 m and correlation_length is finite and <= 1000 m. */
+   * finite, > 0 and <= 10 m, correlation_length is finite and <= 1000 m and
+   * registration_sigma is finite, >= 0 and <= 10 m. */
   void validate() const;
 };
 

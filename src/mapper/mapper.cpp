@@ -5,8 +5,6 @@
 #include <pcl/common/transforms.h>
 #include <pcl/console/print.h>
 
-#include <Eigen/Eigenvalues>
-
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -30,39 +28,6 @@ validated(const MapperConfig& c)
 {
   c.validate();
   return c;
-}
-
-/// The covariance of a registration from its final Hessian H (the parametrisation of
-/// NormalEquations: rotation about the centre c, then translation): C = H^+ with the
-/// unconstrained directions at (1e3)^2; the scan origin o moves by -[o - c]_x w + t.
-/// Under the paper's weighting H is normalised by the M correspondences (one
-/// observation): M H is the information of M independent ones.
-void
-registrationCovariance(
-    const PenaltyIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>& icp,
-    const Eigen::Isometry3d& T,
-    std::size_t correspondences,
-    Eigen::Matrix3d& C_rotation,
-    Eigen::Matrix3d& C_position)
-{
-  Matrix6d H = icp.getFinalHessian();
-  H *= static_cast<double>(std::max<std::size_t>(correspondences, 1));
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(0.5 * (H + H.transpose()));
-  const double big = 1e6; // m^2 or rad^2 where nothing is known
-  Eigen::Matrix<double, 6, 1> inv;
-  const double top = std::max(es.eigenvalues().maxCoeff(), 0.0);
-  for (int i = 0; i < 6; ++i) {
-    const double l = es.eigenvalues()(i);
-    inv(i) = l > 1e-12 * top && l > 1.0 / big ? 1.0 / l : big;
-  }
-  const Matrix6d C
-      = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
-  Eigen::Matrix<double, 3, 6> J;
-  const Eigen::Vector3d r = T.translation() - icp.getFinalHessianCentre();
-  J.leftCols<3>() << 0, r.z(), -r.y(), -r.z(), 0, r.x(), r.y(), -r.x(), 0;
-  J.rightCols<3>().setIdentity();
-  C_rotation = C.topLeftCorner<3, 3>();
-  C_position = J * C * J.transpose();
 }
 
 } // namespace
@@ -93,6 +58,8 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
   icp_->setGaussianEstimationParams(map_->gaussianParams());
   icp_->setParallelism(config_.parallelism);
   icp_->setStopWhenObjectiveRises(config_.icp_stop_when_objective_rises);
+  icp_->setWeighting(config_.weighting);
+  icp_->setInformationWeighting(config_.information);
 }
 
 Penalties
@@ -207,7 +174,10 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
     return fail("ICP result not finite");
   // One gate for every mode: the registered pose against the prior's prediction,
   // each with its covariance (no separate translation and rotation thresholds).
-  registrationCovariance(*icp_, T, report.correspondences, C_rotation_, C_position_);
+  // Under the paper's weighting the Hessian is normalised (the scan counts as one
+  // observation): its inverse is wide, so the gate is lenient there.
+  C_rotation_ = icp_->getPoseCovariance().topLeftCorner<3, 3>();
+  C_position_ = icp_->getPositionCovariance();
   // The Hessian sees only the noise of independent returns; the error of a real
   // registration is dominated by what it does not see (residual motion distortion,
   // the map's own blur, the voxel grid), hence a floor.
@@ -264,11 +234,12 @@ Mapper::process(const io::Frame& frame)
   Eigen::Vector3d fix_enu = Eigen::Vector3d::Zero();
   if (anchoring) {
     fix_enu = prior.gnss->position_enu + map_offset_;
-    moveMapFrame(
-        anchor_.estimateWith(fix_enu,
-                             prior.gnss->covariance,
-                             prior.T_map_scan * extrinsics_.gnss_lever_arm_scan),
-        prior);
+    // The antenna where the map expects it: the prediction before the fix.
+    const Eigen::Vector3d antenna
+        = prior.predicted_position
+          + prior.T_map_scan.linear() * extrinsics_.gnss_lever_arm_scan;
+    moveMapFrame(anchor_.estimateWith(fix_enu, prior.gnss->covariance, antenna), prior);
+    prior_.reapplyFix(prior); // the fix moved with the map frame
   }
   report.translation_source = prior.translation_source;
   report.rotation_source = prior.rotation_source;

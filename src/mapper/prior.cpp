@@ -47,6 +47,7 @@ Prior::Prior(const MapperConfig& config, const io::Extrinsics& extrinsics)
       Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
 , heading_(config)
 , filter_(filterNoise(config))
+, predicted_(filter_)
 , gate_(config.gnss_gate_sigmas, config.gnss_gate_max_rejections)
 {}
 
@@ -94,6 +95,7 @@ Prior::predict(const io::Frame& frame)
   // Position: the filter's prediction (F1, F2), then the fix through the gate (F3).
   if (filter_.initialised())
     filter_.predict(dt);
+  predicted_ = filter_;
   est.translation_source = filter_.initialised() ? "filter" : "none";
   const Eigen::Vector3d lever = R * extrinsics_.gnss_lever_arm_scan;
   if (row_.gnss_filter && frame.gnss && usable(*frame.gnss)) {
@@ -113,16 +115,15 @@ Prior::predict(const io::Frame& frame)
       else {
         est.gnss = f;
         est.gnss_reacquired = d == GateDecision::AcceptedOnEvidence;
-        // With registrations the fix updates the filter after them (update()): the
-        // registration pins the position first, so the fix's disagreement with the
-        // map goes to the map's offset b, not into the prediction the ICP starts
-        // from. Without, it updates at once (the pose is the filter's).
-        if (!row_.registration) {
-          if (est.gnss_reacquired)
-            filter_.acceptJump(in.nu);
-          filter_.updateGnss(f.position_enu, f.covariance, lever);
-          est.translation_source = "gnss";
-        }
+        // The ICP starts from the filter updated with the fix. With registrations
+        // that update is tentative: update() redoes it after the registration's, from
+        // the prediction kept here, so that the registration pins the position first
+        // and the fix's disagreement with the map goes to the map's offset b (not to
+        // the velocity).
+        if (est.gnss_reacquired)
+          filter_.acceptJump(in.nu);
+        filter_.updateGnss(f.position_enu, f.covariance, lever);
+        est.translation_source = "gnss";
       }
     }
   }
@@ -131,7 +132,26 @@ Prior::predict(const io::Frame& frame)
   est.T_map_scan.linear() = R;
   est.T_map_scan.translation() = filter_.position();
   est.position_covariance = filter_.positionCovariance();
+  est.predicted_position
+      = predicted_.initialised() ? predicted_.position() : filter_.position();
   return est;
+}
+
+void
+Prior::reapplyFix(PriorEstimate& prior)
+{
+  if (!row_.registration || frames_ == 0 || !prior.gnss)
+    return;
+  filter_ = predicted_;
+  const Eigen::Vector3d lever
+      = prior.T_map_scan.linear() * extrinsics_.gnss_lever_arm_scan;
+  if (prior.gnss_reacquired)
+    filter_.acceptJump(
+        filter_.gnssInnovation(prior.gnss->position_enu, prior.gnss->covariance, lever)
+            .nu);
+  filter_.updateGnss(prior.gnss->position_enu, prior.gnss->covariance, lever);
+  prior.T_map_scan.translation() = filter_.position();
+  prior.position_covariance = filter_.positionCovariance();
 }
 
 bool
@@ -166,6 +186,7 @@ void
 Prior::shiftFixes(const Eigen::Vector3d& delta)
 {
   filter_.shiftMapFrame(delta);
+  predicted_.shiftMapFrame(delta);
 }
 
 void
@@ -174,6 +195,8 @@ Prior::update(const io::Frame& frame,
               const Eigen::Isometry3d& T,
               const std::optional<Eigen::Matrix3d>& registration)
 {
+  if (row_.registration && frames_ > 0)
+    filter_ = predicted_; // the fix's update in predict() was tentative
   if (registration && !filter_.updateRegistration(T.translation(), *registration))
     filter_.setPosition(T.translation()); // no usable covariance: take the pose
   if (row_.registration && prior.gnss && frames_ > 0) {

@@ -51,6 +51,12 @@ InformationWeighting::validate() const
         "pcl_penalty_icp::InformationWeighting: correlation_length must be finite and "
         "<= 1000 m (<= 0: no deflation), got "
         + number(correlation_length));
+  if (!std::isfinite(registration_sigma) || registration_sigma < 0.0
+      || registration_sigma > 10.0)
+    throw std::invalid_argument(
+        "pcl_penalty_icp::InformationWeighting: registration_sigma must be finite, >= "
+        "0 and <= 10 m (0: no floor), got "
+        + number(registration_sigma));
 }
 
 } // namespace pcl_penalty_icp

@@ -26,7 +26,7 @@ struct AnchorRun
 /// The platform stands in the box at the ENU origin. The first fix is RTK float and
 /// off by its sigma (1 m on each axis); the next four are RTK fixed at the truth.
 AnchorRun
-runWithPoorFirstFix(double map_anchor_distance)
+runWithPoorFirstFix(double map_anchor_distance, bool expect_no_fallback = true)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::PenaltyGnss;
@@ -42,8 +42,10 @@ runWithPoorFirstFix(double map_anchor_distance)
     fix.covariance = (k == 0 ? 1.0 : 1e-4) * Eigen::Matrix3d::Identity();
     f.gnss = fix;
     const auto r = mapper.process(f);
-    EXPECT_FALSE(r.fallback) << "scan " << k << ", map_anchor_distance "
-                             << map_anchor_distance << ": " << r.fallback_reason;
+    if (expect_no_fallback) {
+      EXPECT_FALSE(r.fallback) << "scan " << k << ", map_anchor_distance "
+                               << map_anchor_distance << ": " << r.fallback_reason;
+    }
   }
   AnchorRun out{mapper.trajectory(), mapper.mapOffset()};
   const auto map = mapper.mapPoints(); // keep the cloud alive while iterating
@@ -63,9 +65,10 @@ TEST(Mapper, PoorFirstFixDoesNotAnchorTheMap)
   EXPECT_LT((run.offset - Eigen::Vector3d(-1, 1, -1)).norm(), 0.05);
   EXPECT_NEAR(run.map_max_x, 20.f, 0.05f); // the wall at x = 20 m
   // map_anchor_distance = 0: anchored on the first fix, the first pose and the first
-  // scan's points stay 1.7 m off (the RTK penalty pulls the later scans to the truth,
-  // so the map holds both copies of the walls).
-  const AnchorRun first = runWithPoorFirstFix(0.0);
+  // scan's points stay 1.7 m off. The RTK penalties then pull the later scans toward
+  // the truth, against the map; the scans torn between the two fall outside the
+  // prior's gate and fall back (not inserted) rather than doubling the walls.
+  const AnchorRun first = runWithPoorFirstFix(0.0, false);
   EXPECT_GT(first.trajectory.front().pose.translation().norm(), 1.5);
   EXPECT_GT(first.map_max_x, 20.5f);
 }

@@ -225,6 +225,24 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
     if (effective != used)
       points.scale(f);
     diag.objective = f * objective;
+    // The floor of InformationWeighting::registration_sigma: errors every
+    // correspondence shares (the map's blur, residual motion distortion) bound the
+    // precision of the whole registration. The point term is scaled so that its best
+    // constrained translation has at most 1 / sigma_reg^2; the ratios between
+    // directions (the degenerate ones) stay.
+    const double sr = information_.registration_sigma;
+    if (sr > 0.0 && used > 0) {
+      const Eigen::Matrix3d Htt = points.hessian().template bottomRightCorner<3, 3>();
+      const double top
+          = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Htt, Eigen::EigenvaluesOnly)
+                .eigenvalues()
+                .maxCoeff();
+      const double cap = 1.0 / (sr * sr);
+      if (top > cap) {
+        points.scale(cap / top);
+        diag.objective *= cap / top;
+      }
+    }
   } else {
     // eq. 4: (1/M) sum over points + (1/K) sum over penalties.
     if (used > 0)

@@ -9,6 +9,7 @@
 #include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/penalty.h>
 #include <pcl_penalty_icp/robust_kernel.h>
+#include <pcl_penalty_icp/weighting.h>
 
 #include <string>
 
@@ -49,6 +50,18 @@ mapperParallelism()
   Parallelism p;
   p.min_points_for_threads_gaussians = 1024;
   return p;
+}
+
+/** \brief The mapper's default InformationWeighting: the library's, with a floor on a
+ * registration's translation sigma of 1 cm, the blur of the maps ICP builds (stacked
+ * scans' plane sigma 1.1-1.2 cm, simulated RS-16 and real HDL-32 alike): a registration
+ * against the map is not more precise than the map. */
+inline InformationWeighting
+mapperInformationWeighting()
+{
+  InformationWeighting w;
+  w.registration_sigma = 0.01;
+  return w;
 }
 
 /** \brief Every parameter of the mapper. The defaults are the paper's where it gives
@@ -134,14 +147,16 @@ struct MapperConfig
   /// (gnss_gate_sigmas) before it is rejected. 2 m/s^2 covers a snowmobile's throttle
   /// and braking (0.16 m at 0.4 s between scans).
   double prior_accel_sigma = 2.0;
-  double prior_initial_velocity_sigma = 5.0; // TEMP (moves to PriorConfig)
-  double prior_map_drift_sigma = 0.05;       // TEMP
-  double prior_imu_rotation_rate_sigma = 0.02; // TEMP
-  double prior_angular_accel_sigma = 1.0;      // TEMP
-  double prior_registration_sigma = 0.05;      // TEMP
-  double heading_observation_sigma = 0.02;     // TEMP
-  double heading_offset_walk = 0.002;          // TEMP
-  double prior_registration_rotation_sigma = 0.005; // TEMP
+  double prior_initial_velocity_sigma = 5.0;    // TEMP (moves to PriorConfig)
+  double prior_map_drift_sigma = 0.05;          // TEMP
+  double prior_imu_rotation_rate_sigma = 0.02;  // TEMP
+  double prior_angular_accel_sigma = 1.0;       // TEMP
+  double prior_registration_sigma = 0.05;       // TEMP
+  double heading_observation_sigma = 0.02;      // TEMP
+  double heading_offset_walk = 0.002;           // TEMP
+  Weighting weighting = Weighting::Information; // TEMP
+  InformationWeighting information = mapperInformationWeighting(); // TEMP
+  double prior_registration_rotation_sigma = 0.005;                // TEMP
   /// s: time constant of the receiver's position error (multipath, atmosphere and
   /// float ambiguities drift over seconds to minutes). Two fixes dt apart have
   /// independent errors for dt >> tau and nearly equal ones for dt << tau, so the

@@ -26,6 +26,9 @@ namespace mapper {
 struct PriorEstimate
 {
   Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
+  /// The scan origin predicted before this scan's fix (F1): where the map expects
+  /// the scan (the map anchor compares the fix with it).
+  Eigen::Vector3d predicted_position = Eigen::Vector3d::Zero();
   /// m^2: covariance of the predicted scan origin (after this scan's fix, if any).
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
   /// rad: 1-sigma per axis of the predicted attitude.
@@ -84,6 +87,10 @@ public:
               const Eigen::Isometry3d& T,
               const std::optional<Eigen::Matrix3d>& registration = std::nullopt);
 
+  /** \brief The fix of `prior` was moved (shiftFixes: the map frame moved): redoes
+   * predict()'s tentative update with it and sets prior.T_map_scan's position. */
+  void reapplyFix(PriorEstimate& prior);
+
   /** \brief The map frame moved by `delta` in ENU (the map's offset grew by delta):
    * the fixes, given in the map frame, move by -delta. */
   void shiftFixes(const Eigen::Vector3d& delta);
@@ -126,6 +133,7 @@ private:
   Eigen::Quaterniond R_imu_scan_;
   HeadingOffsetEstimator heading_;
   PoseFilter filter_;
+  PoseFilter predicted_; ///< filter_ before this scan's fix (registering modes)
   MahalanobisGate gate_;
   std::size_t frames_ = 0;
   double last_stamp_ = 0.0;
