@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <array>
 #include <cmath>
 #include <random>
@@ -691,4 +693,64 @@ TEST(Weighting, PoseAndPointCovariance)
   EXPECT_LT(
       (pointCovariance(C, c, c) - C.bottomRightCorner<3, 3>()).cwiseAbs().maxCoeff(),
       1e-15);
+}
+
+// InformationWeighting::registration_sigma: errors every correspondence shares bound
+// the whole registration's precision. With a 1 cm floor the box room's best
+// translation sigma is 1 cm (not the ~1 mm of its independent returns), a 2 cm fix
+// 2 cm off still moves it less than 1 cm, and the corridor's free axis stays free.
+TEST(Weighting, RegistrationFloorBoundsTheTranslationInformation)
+{
+  const Eigen::Matrix4d T_true = makeTransformD(0.01, -0.02, 0.3, {0.5, -0.3, 1.5});
+  auto tgt = boxRoom(0.01, 1);
+  auto src = transformed(*boxRoom(0.01, 2), T_true.inverse());
+  InformationWeighting floor;
+  floor.registration_sigma = 0.01;
+  const Registered free = registerPair(src, tgt, T_true, Weighting::Information, {});
+  const Registered capped
+      = registerPair(src, tgt, T_true, Weighting::Information, {}, floor);
+  const auto smallest = [](const Eigen::Matrix3d& C) {
+    return std::sqrt(
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues().minCoeff());
+  };
+  std::cout << "[ floor ] best translation sigma " << smallest(free.position_covariance)
+            << " m without, " << smallest(capped.position_covariance)
+            << " m with a 1 cm floor\n";
+  EXPECT_LT(smallest(free.position_covariance), 0.005);
+  // The origin's sigma also carries the rotation's lever: at least the floor.
+  EXPECT_GT(smallest(capped.position_covariance), 0.0099);
+  EXPECT_LT(smallest(capped.position_covariance), 0.02);
+
+  // The fix 2 cm off along the best constrained direction: the floor lets it in by
+  // about 1 / (1 + (2 cm / 1 cm)^2) = 1/5 of the offset.
+  const Eigen::Vector3d best
+      = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(capped.position_covariance)
+            .eigenvectors()
+            .col(0);
+  const Eigen::Vector3d lever(0.2, 0, 0.5);
+  const Eigen::Vector3d antenna = (T_true * lever.homogeneous()).head<3>();
+  const Penalties pen{makeGnssPenalty(
+      antenna + 0.02 * best, 0.02 * 0.02 * Eigen::Matrix3d::Identity(), lever)};
+  const Registered pulled
+      = registerPair(src, tgt, T_true, Weighting::Information, pen, floor);
+  const double moved
+      = (pulled.T.topRightCorner<3, 1>() - capped.T.topRightCorner<3, 1>()).norm();
+  std::cout << "[ floor ] a 2 cm fix 2 cm off moves the pose " << moved * 1000
+            << " mm\n";
+  EXPECT_LT(moved, 0.006);
+  EXPECT_GT(moved, 0.002);
+
+  auto corridor_tgt = corridorAlongX(20, 0.01, 1);
+  auto corridor_src = corridorAlongX(8, 0.01, 2);
+  const Penalties along{makeGnssPenalty(Eigen::Vector3d(0.5, 0, 1),
+                                        0.02 * 0.02 * Eigen::Matrix3d::Identity(),
+                                        Eigen::Vector3d(0, 0, 1))};
+  const Registered corridor = registerPair(corridor_src,
+                                           corridor_tgt,
+                                           makeTransformD(0, 0, 0, {0.1, 0, 0}),
+                                           Weighting::Information,
+                                           along,
+                                           floor);
+  EXPECT_GT(corridor.T(0, 3), 0.45);
+  EXPECT_NEAR(corridor.T(1, 3), 0.0, 0.01);
 }
