@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Writes the hostile-input suite's bad inputs into IN_DIR (once: a stamp file marks a
-# complete set) and gives a case a fresh, empty SCRATCH_DIR.
+# complete set, holding the checksum of the makers so that a changed maker writes the
+# set anew) and gives a case a fresh, empty SCRATCH_DIR.
 #   make_inputs.sh IN_DIR SCRATCH_DIR SHARED_DATA_DIR
 set -euo pipefail
 in=$1
@@ -9,15 +10,16 @@ shared=${3:-}
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$scratch"
 mkdir -p "$scratch"
-[ -f "$in/.complete" ] && exit 0
+sum=$(cat "$here"/make_inputs_*.sh | cksum)
+[ "$(cat "$in/.complete" 2>/dev/null)" = "$sum" ] && exit 0
 # Several cases may start at once (ctest -j): one writer, the others wait for it.
 mkdir -p "$(dirname "$in")"
 exec 9> "$in.lock"
 flock 9
-[ -f "$in/.complete" ] && exit 0
+[ "$(cat "$in/.complete" 2>/dev/null)" = "$sum" ] && exit 0
 rm -rf "$in"
 mkdir -p "$in"
 for maker in "$here"/make_inputs_*.sh; do
   bash "$maker" "$in" "$shared"
 done
-touch "$in/.complete"
+printf '%s\n' "$sum" > "$in/.complete"
