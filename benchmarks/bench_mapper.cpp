@@ -2,9 +2,9 @@
  * \file bench_mapper.cpp
  * \brief Mapper time per scan over a run (the paper's timing figure) with the
  *        incremental cut map and with the naive one (the cut map's kd-tree and
- *        Gaussians rebuilt every rebuild_distance), side by side in one run on the
- *        same simulated dataset: median, p90, p99 and max per scan, the share of
- *        scans over real time, how each grows with the map, and bytes per map point.
+ *        Gaussians rebuilt every map_index.rebuild_distance), side by side in one run
+ * on the same simulated dataset: median, p90, p99 and max per scan, the share of scans
+ * over real time, how each grows with the map, and bytes per map point.
  *
  * \code
  * bench_mapper --preset mini --every 4 --csv bench_mapper.csv
@@ -69,10 +69,10 @@ mapDataset(const io::NativeDataset& ds,
            std::size_t max_scans,
            const std::string& label)
 {
-  config.r_max = r_max;
-  config.map_index = index;
+  config.map.r_max = r_max;
+  config.map_index.type = index;
   mp::Mapper mapper(config, ds.info().extrinsics);
-  if (const auto d = mp::estimateHeadingOffset(ds.gnss(), ds.imu(), config))
+  if (const auto d = mp::estimateHeadingOffset(ds.gnss(), ds.imu(), config.prior))
     mapper.setHeadingOffset(*d);
   Run run;
   run.label = label;
@@ -179,24 +179,28 @@ main(int argc, char** argv)
     throw std::runtime_error("--real-time-ms must be > 0 and --every >= 1");
   std::vector<Run> runs;
   const std::string cut
-      = " r_max=" + std::to_string(static_cast<int>(config.r_max)) + "m";
+      = " r_max=" + std::to_string(static_cast<int>(config.map.r_max)) + "m";
   runs.push_back(mapDataset(*ds,
                             config,
-                            config.r_max,
+                            config.map.r_max,
                             mp::MapIndex::Incremental,
                             max_scans,
                             "incremental" + cut));
-  runs.push_back(mapDataset(
-      *ds, config, config.r_max, mp::MapIndex::Rebuild, max_scans, "rebuild" + cut));
+  runs.push_back(mapDataset(*ds,
+                            config,
+                            config.map.r_max,
+                            mp::MapIndex::Rebuild,
+                            max_scans,
+                            "rebuild" + cut));
   if (no_cut_run)
     runs.push_back(mapDataset(
         *ds, config, 0.0, mp::MapIndex::Incremental, max_scans, "incremental no cut"));
 
   std::cout << "bench_mapper: preset " << preset << ", one scan in " << every << " ("
             << runs[0].reports.size() << " scans mapped), mode "
-            << mp::toString(config.mode) << ", target_leaf " << config.target_leaf
-            << " m, voxel_leaf " << config.voxel_leaf << " m, rebuild_distance "
-            << config.rebuild_distance << " m, real time " << real_time_ms
+            << mp::toString(config.mode) << ", target_leaf " << config.map.target_leaf
+            << " m, voxel_leaf " << config.scan.voxel_leaf << " m, rebuild_distance "
+            << config.map_index.rebuild_distance << " m, real time " << real_time_ms
             << " ms per scan\n";
   std::cout << std::left << std::setw(26) << "run" << std::right << std::setw(8)
             << "median" << std::setw(7) << "p90" << std::setw(7) << "p99"

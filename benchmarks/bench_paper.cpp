@@ -70,7 +70,7 @@ struct Options
   std::uint64_t seed = 0; // 0: the preset's
   bool distortion = true;
   bool deskew = true;
-  ppi::mapper::MapIndex map_index = ppi::mapper::MapperConfig().map_index;
+  ppi::mapper::MapIndex map_index = ppi::mapper::MapperConfig().map_index.type;
 };
 
 bool
@@ -287,19 +287,19 @@ main(int argc, char** argv)
       for (const auto& m : opt.modes) {
         ppi::mapper::MapperConfig c;
         c.mode = ppi::mapper::parseMapperMode(m);
-        c.deskew = opt.deskew;
-        c.map_index = opt.map_index;
+        c.scan.deskew = opt.deskew;
+        c.map_index.type = opt.map_index;
         if (preset == "skidoo")
-          c.epsilon = 0.10; // the paper's value for the 2 km loop (memory)
+          c.map.epsilon = 0.10; // the paper's value for the 2 km loop (memory)
         runs.emplace_back(ppi::mapper::toString(c.mode), c);
       }
       if (opt.no_rmax) {
         ppi::mapper::MapperConfig c;
-        c.r_max = 0.0;
-        c.deskew = opt.deskew;
-        c.map_index = opt.map_index;
+        c.map.r_max = 0.0;
+        c.scan.deskew = opt.deskew;
+        c.map_index.type = opt.map_index;
         if (preset == "skidoo")
-          c.epsilon = 0.10;
+          c.map.epsilon = 0.10;
         runs.emplace_back("penalty-nocut", c);
       }
       for (const auto& [name, config] : runs) {

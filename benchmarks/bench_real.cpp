@@ -89,7 +89,7 @@ mapAndJudge(const ppi::io::Dataset& dataset,
 {
   ppi::mapper::MapperConfig config;
   config.mode = ppi::mapper::parseMapperMode(mode);
-  config.map_index = map_index;
+  config.map_index.type = map_index;
   ppi::mapper::RunOptions ro;
   ro.max_scans = max_scans;
   ro.write_map = false;
@@ -138,7 +138,8 @@ main(int argc, char** argv)
   app.add_option("--seed", seed, "seed of the generated streams")
       ->capture_default_str();
   app.add_flag("--no-kitti360", no_kitti, "skip the KITTI-360 sequence");
-  std::string map_index = ppi::mapper::toString(ppi::mapper::MapperConfig().map_index);
+  std::string map_index
+      = ppi::mapper::toString(ppi::mapper::MapperConfig().map_index.type);
   app.add_option("--map-index", map_index, "incremental or rebuild")
       ->check(CLI::IsMember({"incremental", "rebuild"}))
       ->capture_default_str();

@@ -60,8 +60,8 @@ mapper::MapperConfig
 config(double r_max)
 {
   mapper::MapperConfig c;
-  c.epsilon = 0.05;
-  c.r_max = r_max;
+  c.map.epsilon = 0.05;
+  c.map.r_max = r_max;
   return c;
 }
 
@@ -72,7 +72,8 @@ filledMap(int scans)
   static std::map<int, std::unique_ptr<mapper::LocalMap>> cache;
   auto& m = cache[scans];
   if (!m) {
-    m = std::make_unique<mapper::LocalMap>(config(100.0));
+    const mapper::MapperConfig c = config(100.0);
+    m = std::make_unique<mapper::LocalMap>(c.map, c.parallelism);
     for (int i = 0; i < scans; ++i)
       m->insert(syntheticScan(2.5 * i, 0.0, 60.0, 30000, 100 + i));
   }
@@ -83,7 +84,8 @@ filledMap(int scans)
 void
 BM_EpsilonInsertRejected(benchmark::State& state)
 {
-  mapper::LocalMap map(config(100.0));
+  const mapper::MapperConfig c = config(100.0);
+  mapper::LocalMap map(c.map, c.parallelism);
   const Cloud scan = syntheticScan(0, 0, 60.0, 30000, 1);
   map.insert(scan);
   for (auto _ : state)
@@ -97,7 +99,8 @@ BENCHMARK(BM_EpsilonInsertRejected)->Unit(benchmark::kMillisecond);
 void
 BM_EpsilonInsertFresh(benchmark::State& state)
 {
-  mapper::LocalMap map(config(100.0));
+  const mapper::MapperConfig c = config(100.0);
+  mapper::LocalMap map(c.map, c.parallelism);
   unsigned seed = 1;
   std::size_t inserted = 0, offered = 0;
   for (auto _ : state) {
@@ -145,7 +148,8 @@ void
 BM_CutMapRebuild(benchmark::State& state)
 {
   mapper::LocalMap& map = filledMap(40);
-  mapper::CutMap cut(config(static_cast<double>(state.range(0))));
+  const mapper::MapperConfig c = config(static_cast<double>(state.range(0)));
+  mapper::CutMap cut(c.map, c.map_index, c.fallback);
   cut.update(map, Eigen::Vector3d(50, 0, 0), true); // Gaussians computed once
   for (auto _ : state)
     cut.update(map, Eigen::Vector3d(50, 0, 0), true);

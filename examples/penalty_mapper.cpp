@@ -92,11 +92,11 @@ main(int argc, char** argv)
     if (app.count("--mode") || config_path.empty())
       config.mode = mp::parseMapperMode(mode);
     if (app.count("--epsilon"))
-      config.epsilon = epsilon;
+      config.map.epsilon = epsilon;
     if (app.count("--r-max"))
-      config.r_max = r_max;
+      config.map.r_max = r_max;
     if (app.count("--voxel"))
-      config.voxel_leaf = voxel;
+      config.scan.voxel_leaf = voxel;
     try {
       config.validate();
     } catch (const std::invalid_argument& e) {
@@ -127,8 +127,9 @@ main(int argc, char** argv)
     }
     const io::Dataset::Ptr dataset = io::openDataset(dataset_path, open_options);
     std::cout << dataset->info().summary() << "\n";
-    std::cout << "mode " << mp::toString(config.mode) << ", epsilon " << config.epsilon
-              << " m, r_max " << config.r_max << " m, every " << every << " scan(s)\n";
+    std::cout << "mode " << mp::toString(config.mode) << ", epsilon "
+              << config.map.epsilon << " m, r_max " << config.map.r_max << " m, every "
+              << every << " scan(s)\n";
 
     mp::RunOptions options;
     options.every_n = every;

@@ -3,6 +3,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(pcl_penalty_icp_mapper
   mapper_config.cpp
+  mapper_config_yaml.cpp
   prior.cpp
   map_anchor.cpp
   scan_filter.cpp

@@ -34,26 +34,28 @@ packCount(std::uint32_t found, std::uint32_t gained)
 
 } // namespace
 
-IncrementalCutMap::IncrementalCutMap(const MapperConfig& config,
+IncrementalCutMap::IncrementalCutMap(const MapConfig& map,
+                                     const MapIndexConfig& index,
+                                     const IcpConfig& icp,
+                                     const FallbackConfig& fallback,
+                                     const Parallelism& parallelism,
                                      const GaussianEstimationParams& params)
-: load_radius_(config.r_max > 0.0 ? config.r_max + config.gaussian_radius : 0.0)
-, unload_radius_(config.r_max > 0.0 ? load_radius_ + 0.25 * config.tile_size : 0.0)
-, ball_radius_(config.r_max > 0.0 ? std::max(
-                   config.r_max - config.fallback_max_translation, 0.5 * config.r_max)
-                                  : 0.0)
-, scale_distance_(config.rebuild_distance)
-, scale_scans_(config.rebuild_max_scans)
+: load_radius_(map.r_max > 0.0 ? map.r_max + map.gaussian_radius : 0.0)
+, unload_radius_(map.r_max > 0.0 ? load_radius_ + 0.25 * map.tile_size : 0.0)
+, ball_radius_(map.r_max > 0.0
+                   ? std::max(map.r_max - fallback.max_translation, 0.5 * map.r_max)
+                   : 0.0)
+, scale_distance_(index.rebuild_distance)
+, scale_scans_(index.rebuild_max_scans)
 , params_(params)
-, parallelism_(config.parallelism)
+, parallelism_(parallelism)
 , cloud_(pcl::make_shared<Cloud>())
 , gaussians_(pcl::make_shared<PointGaussians>())
 , grid_(pcl::make_shared<TargetGrid>(cloud_,
-                                     kCellPerReach
-                                         * config.icp_max_correspondence_distance,
-                                     config.icp_max_correspondence_distance))
+                                     kCellPerReach * icp.max_correspondence_distance,
+                                     icp.max_correspondence_distance))
 , gaussian_reach_(static_cast<float>(
-      params.radius > 0.0 ? params.radius
-                          : 2.0 * config.icp_max_correspondence_distance))
+      params.radius > 0.0 ? params.radius : 2.0 * icp.max_correspondence_distance))
 {}
 
 std::uint32_t

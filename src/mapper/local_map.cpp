@@ -12,7 +12,7 @@ namespace mapper {
 namespace {
 
 GaussianEstimationParams
-gaussianParamsOf(const MapperConfig& config)
+gaussianParamsOf(const MapConfig& config)
 {
   GaussianEstimationParams params;
   params.k_neighbours = config.gaussian_k;
@@ -23,11 +23,11 @@ gaussianParamsOf(const MapperConfig& config)
 
 } // namespace
 
-LocalMap::LocalMap(const MapperConfig& config)
+LocalMap::LocalMap(const MapConfig& config, const Parallelism& parallelism)
 : epsilon_(config.epsilon)
 , target_leaf_(config.target_leaf)
-, parallelism_(config.parallelism)
-, refresh_(gaussianParamsOf(config), config.parallelism)
+, parallelism_(parallelism)
+, refresh_(gaussianParamsOf(config), parallelism)
 , tiles_(config.tile_size)
 , changes_(2.0 * std::max(config.gaussian_radius, config.target_leaf))
 {}

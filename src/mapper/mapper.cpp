@@ -34,29 +34,34 @@ validated(const MapperConfig& c)
 Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
 : config_(validated(config))
 , extrinsics_(extrinsics)
-, prior_(config_, extrinsics)
-, map_(std::make_unique<LocalMap>(config_))
-, cut_(std::make_unique<CutMap>(config_))
-, incremental_(
-      config_.map_index == MapIndex::Incremental && config_.mode != MapperMode::Prior
-          ? std::make_unique<IncrementalCutMap>(config_, map_->gaussianParams())
-          : nullptr)
+, prior_(config_.prior, config_.gate, config_.penalties, config_.mode, extrinsics)
+, map_(std::make_unique<LocalMap>(config_.map, config_.parallelism))
+, cut_(std::make_unique<CutMap>(config_.map, config_.map_index, config_.fallback))
+, incremental_(config_.map_index.type == MapIndex::Incremental
+                       && config_.mode != MapperMode::Prior
+                   ? std::make_unique<IncrementalCutMap>(config_.map,
+                                                         config_.map_index,
+                                                         config_.icp,
+                                                         config_.fallback,
+                                                         config_.parallelism,
+                                                         map_->gaussianParams())
+                   : nullptr)
 , icp_(std::make_unique<Icp>())
-, anchor_(config_.mode == MapperMode::Prior ? 0.0 : config_.map_anchor_distance)
+, anchor_(config_.mode == MapperMode::Prior ? 0.0 : config_.prior.map_anchor_distance)
 {
-  icp_->setMaximumIterations(config_.icp_max_iterations);
-  icp_->setMaxCorrespondenceDistance(config_.icp_max_correspondence_distance);
-  icp_->setTransformationEpsilon(config_.icp_translation_epsilon
-                                 * config_.icp_translation_epsilon);
-  icp_->setTransformationRotationEpsilon(std::cos(config_.icp_rotation_epsilon));
+  const IcpConfig& icp = config_.icp;
+  icp_->setMaximumIterations(icp.max_iterations);
+  icp_->setMaxCorrespondenceDistance(icp.max_correspondence_distance);
+  icp_->setTransformationEpsilon(icp.translation_epsilon * icp.translation_epsilon);
+  icp_->setTransformationRotationEpsilon(std::cos(icp.rotation_epsilon));
   icp_->setEuclideanFitnessEpsilon(-1.0);
-  icp_->setCostMode(config_.cost_mode);
-  icp_->setScale(config_.scale);
-  icp_->setRobustKernel(config_.robust_kernel);
-  icp_->setMinTargetPoints(config_.min_correspondences);
+  icp_->setCostMode(icp.cost_mode);
+  icp_->setScale(icp.scale);
+  icp_->setRobustKernel(icp.robust_kernel);
+  icp_->setMinTargetPoints(config_.fallback.min_correspondences);
   icp_->setGaussianEstimationParams(map_->gaussianParams());
   icp_->setParallelism(config_.parallelism);
-  icp_->setStopWhenObjectiveRises(config_.icp_stop_when_objective_rises);
+  icp_->setStopWhenObjectiveRises(icp.stop_when_objective_rises);
 }
 
 Penalties
@@ -72,7 +77,7 @@ Mapper::penaltiesFor(const PriorEstimate& prior) const
                                        prior.gnss->covariance,
                                        extrinsics_.gnss_lever_arm_scan,
                                        *prior.R_map_scan_imu,
-                                       config_.attitude);
+                                       config_.penalties.attitude);
     out.push_back(makeGnssPenalty(prior.gnss->position_enu,
                                   prior.gnss->covariance,
                                   extrinsics_.gnss_lever_arm_scan));
@@ -117,7 +122,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
       icp_->setTargetGaussians(incremental_->gaussians());
       target_set_ = true;
     }
-    if (!(config_.scale > 0.0) && incremental_->planeVariance() > 0.0)
+    if (!(config_.icp.scale > 0.0) && incremental_->planeVariance() > 0.0)
       icp_->setScale(1.0 / incremental_->planeVariance());
   } else {
     if (cut_->update(*map_, sensor)) {
@@ -134,7 +139,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
     report.fallback_reason = why;
     return prior.T_map_scan;
   };
-  if (cut_size < config_.min_correspondences)
+  if (cut_size < config_.fallback.min_correspondences)
     return fail("cut map has " + std::to_string(cut_size) + " points");
 
   const Penalties penalties = penaltiesFor(prior);
@@ -159,8 +164,9 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
       report.residual = std::sqrt(trace.back().point_cost / s);
   }
   const std::size_t need = std::max<std::size_t>(
-      config_.min_correspondences,
-      static_cast<std::size_t>(config_.min_correspondence_ratio * scan->size()));
+      config_.fallback.min_correspondences,
+      static_cast<std::size_t>(config_.fallback.min_correspondence_ratio
+                               * scan->size()));
   if (report.correspondences < need) {
     std::ostringstream os;
     os << "too few correspondences (" << report.correspondences << " < " << need << ")";
@@ -181,8 +187,8 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
         = (T * extrinsics_.gnss_lever_arm_scan - prior.gnss->position_enu).norm()
           <= 3.0 * sigma + 0.1;
   }
-  if ((dt > config_.fallback_max_translation && !agrees_with_fix)
-      || dr > config_.fallback_max_rotation_deg) {
+  if ((dt > config_.fallback.max_translation && !agrees_with_fix)
+      || dr > config_.fallback.max_rotation_deg) {
     std::ostringstream os;
     os.precision(3);
     os << "diverged from the prior (" << dt << " m, " << dr << " deg)";
@@ -190,8 +196,8 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   }
   // Not converged within the iteration budget is accepted when the last step is small.
   if (!icp_->hasConverged() && !trace.empty()
-      && (trace.back().step_translation > 10.0 * config_.icp_translation_epsilon
-          || trace.back().step_rotation > 10.0 * config_.icp_rotation_epsilon))
+      && (trace.back().step_translation > 10.0 * config_.icp.translation_epsilon
+          || trace.back().step_rotation > 10.0 * config_.icp.rotation_epsilon))
     return fail("ICP did not converge");
   T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
   return T;
@@ -219,7 +225,8 @@ Mapper::process(const io::Frame& frame)
   // 1. predict
   const std::clock_t cpu0 = std::clock();
   auto t0 = std::chrono::steady_clock::now();
-  const FilteredScan scan = filterScan(deskewed(frame, report), config_);
+  const FilteredScan scan
+      = filterScan(deskewed(frame, report), config_.scan, config_.icp);
   last_scan_ = scan.full;
   report.points_in_scan = scan.voxel->size();
   // The fix in the map frame (ENU minus the map's offset).
@@ -248,7 +255,7 @@ Mapper::process(const io::Frame& frame)
   t0 = std::chrono::steady_clock::now();
   Eigen::Isometry3d T = prior.T_map_scan;
   bool insert = true;
-  if (scan.voxel->size() < config_.min_scan_points) {
+  if (scan.voxel->size() < config_.scan.min_scan_points) {
     report.fallback = true;
     report.fallback_reason = "scan has " + std::to_string(scan.voxel->size())
                              + " usable points (" + std::to_string(scan.raw_points)

@@ -1,20 +1,20 @@
-#include <pcl_penalty_icp/mapper/mapper_config.h>
+// MapperConfig: the names of its enums, the checks of every part, and the table of
+// the keys of the former flat layout. The YAML reader and writer:
+// mapper_config_yaml.cpp.
+#include "mapper_config_names.h"
 
-#include <yaml-cpp/yaml.h>
+#include <pcl_penalty_icp/mapper/mapper_config.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <functional>
-#include <map>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
 namespace pcl_penalty_icp {
 namespace mapper {
 
-namespace {
+namespace detail {
 
 std::string
 lower(std::string s)
@@ -54,7 +54,9 @@ costModeName(CostMode mode)
   return "point-to-plane";
 }
 
-} // namespace
+} // namespace detail
+
+using detail::lower;
 
 MapIndex
 parseMapIndex(const std::string& name)
@@ -106,310 +108,220 @@ toString(MapperMode mode)
   return "penalty";
 }
 
+namespace {
+
+std::string
+show(double v)
+{
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+/// The checks of one part: each throws std::invalid_argument naming `section.key`.
+class Checks
+{
+public:
+  explicit Checks(const char* section)
+  : section_(section)
+  {}
+
+  [[noreturn]] void
+  bad(const char* name, const std::string& rule, double got) const
+  {
+    throw std::invalid_argument("MapperConfig: " + section_ + "." + name + " must be "
+                                + rule + " (got " + show(got) + ")");
+  }
+  void
+  positive(double v, const char* name) const
+  {
+    if (!(std::isfinite(v) && v > 0.0))
+      bad(name, "finite and > 0", v);
+  }
+  /// Closed interval; also refuses NaN.
+  void
+  within(double v, const char* name, double lo, double hi) const
+  {
+    if (!(v >= lo && v <= hi))
+      bad(name, "in [" + show(lo) + ", " + show(hi) + "]", v);
+  }
+  void
+  finite(double v, const char* name, const char* meaning) const
+  {
+    if (!std::isfinite(v))
+      bad(name, std::string("finite (") + meaning + ")", v);
+  }
+
+private:
+  std::string section_;
+};
+
+} // namespace
+
+// Lengths in m. The lower bounds keep the voxel and tile grids within memory (a grid of
+// 1 mm cells over a 100 m scan is already 10^15 cells of hash keys).
+
+void
+ScanConfig::validate() const
+{
+  const Checks c("scan");
+  c.within(max_range, "max_range", 1e-3, 1e4);
+  c.within(min_range, "min_range", 0.0, max_range);
+  if (!(min_range < max_range))
+    c.bad("min_range", "< max_range (" + show(max_range) + ")", min_range);
+  c.within(voxel_leaf, "voxel_leaf", 1e-3, 1e3);
+  c.within(static_cast<double>(min_scan_points), "min_scan_points", 0, 1e9);
+}
+
+void
+MapConfig::validate() const
+{
+  const Checks c("map");
+  c.within(epsilon, "epsilon", 1e-3, 1e3);
+  c.finite(r_max, "r_max", "<= 0 for the whole map");
+  c.within(target_leaf, "target_leaf", 1e-2, 1e3);
+  c.within(tile_size, "tile_size", 2.0 * target_leaf, 1e5);
+  // Every Gaussian query block holds k neighbours per point: a k of millions asks for
+  // gigabytes per thread.
+  c.within(gaussian_k, "gaussian_k", 3, kMaxGaussianK);
+  c.within(gaussian_min_neighbours, "gaussian_min_neighbours", 3, gaussian_k);
+  c.within(gaussian_radius, "gaussian_radius", 1e-3, 1e3);
+}
+
+void
+MapIndexConfig::validate() const
+{
+  const Checks c("map_index");
+  c.within(rebuild_distance, "rebuild_distance", 0.0, 1e6);
+  c.within(rebuild_max_scans, "rebuild_max_scans", 1, 1e6);
+}
+
+void
+IcpConfig::validate() const
+{
+  const Checks c("icp");
+  c.within(max_iterations, "max_iterations", 1, 10000);
+  // >= 1 cm: the cut map's grid cells are twice it, and cell coordinates of a map
+  // (50 km) must fit an int.
+  c.within(max_correspondence_distance, "max_correspondence_distance", 1e-2, 1e3);
+  c.positive(translation_epsilon, "translation_epsilon");
+  c.positive(rotation_epsilon, "rotation_epsilon");
+  if (!(std::isfinite(scale) && scale >= 0.0))
+    c.bad("scale", "finite and >= 0 (0: from the cut map)", scale);
+  c.positive(robust_kernel.scale, "robust_kernel.scale");
+}
+
+void
+PriorConfig::validate() const
+{
+  const Checks c("prior");
+  c.positive(heading_estimation_distance, "heading_estimation_distance");
+  c.positive(moving_speed, "moving_speed");
+  c.positive(heading_track_segment, "heading_track_segment");
+  c.within(heading_correction_gain, "heading_correction_gain", 0.0, 1.0);
+  c.positive(gnss_max_sigma, "gnss_max_sigma");
+  c.positive(accel_sigma, "accel_sigma");
+  c.positive(gnss_error_correlation_s, "gnss_error_correlation_s");
+  c.finite(map_anchor_distance, "map_anchor_distance", "<= 0: anchor on the first fix");
+}
+
+void
+GateConfig::validate() const
+{
+  const Checks c("gate");
+  c.positive(sigmas, "sigmas");
+  c.within(max_rejections, "max_rejections", 1, 1e6);
+}
+
+void
+PenaltiesConfig::validate() const
+{
+  const Checks c("penalties");
+  c.positive(attitude.gravity_arm, "attitude.gravity_arm");
+  c.positive(attitude.heading_arm, "attitude.heading_arm");
+  c.positive(attitude.roll_pitch_stddev, "attitude.roll_pitch_stddev");
+  c.positive(attitude.heading_stddev, "attitude.heading_stddev");
+  c.positive(gnss_covariance_scale, "gnss_covariance_scale");
+}
+
+void
+FallbackConfig::validate() const
+{
+  const Checks c("fallback");
+  c.within(static_cast<double>(min_correspondences), "min_correspondences", 0, 1e9);
+  c.within(min_correspondence_ratio, "min_correspondence_ratio", 0.0, 1.0);
+  c.positive(max_translation, "max_translation");
+  c.positive(max_rotation_deg, "max_rotation_deg");
+}
+
 void
 MapperConfig::validate() const
 {
-  auto show = [](double v) {
-    std::ostringstream os;
-    os.precision(17);
-    os << v;
-    return os.str();
-  };
-  auto bad = [&](const std::string& name, const std::string& rule, double got) {
-    throw std::invalid_argument("MapperConfig: " + name + " must be " + rule + " (got "
-                                + show(got) + ")");
-  };
-  auto positive = [&](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0.0))
-      bad(name, "finite and > 0", v);
-  };
-  // Closed interval; also refuses NaN.
-  auto within = [&](double v, const char* name, double lo, double hi) {
-    if (!(v >= lo && v <= hi))
-      bad(name, "in [" + show(lo) + ", " + show(hi) + "]", v);
-  };
-  auto finite = [&](double v, const char* name, const char* meaning) {
-    if (!std::isfinite(v))
-      bad(name, std::string("finite (") + meaning + ")", v);
-  };
-  // Lengths in m. The lower bounds keep the voxel and tile grids within memory (a
-  // grid of 1 mm cells over a 100 m scan is already 10^15 cells of hash keys).
-  within(max_range, "max_range", 1e-3, 1e4);
-  within(min_range, "min_range", 0.0, max_range);
-  if (!(min_range < max_range))
-    bad("min_range", "< max_range (" + show(max_range) + ")", min_range);
-  within(voxel_leaf, "voxel_leaf", 1e-3, 1e3);
-  within(epsilon, "epsilon", 1e-3, 1e3);
-  finite(r_max, "r_max", "<= 0 for the whole map");
-  within(target_leaf, "target_leaf", 1e-2, 1e3);
-  within(tile_size, "tile_size", 2.0 * target_leaf, 1e5);
-  within(rebuild_distance, "rebuild_distance", 0.0, 1e6);
-  within(rebuild_max_scans, "rebuild_max_scans", 1, 1e6);
-  // Every Gaussian query block holds k neighbours per point: a k of millions asks for
-  // gigabytes per thread.
-  within(gaussian_k, "gaussian_k", 3, kMaxGaussianK);
-  within(gaussian_min_neighbours, "gaussian_min_neighbours", 3, gaussian_k);
-  within(gaussian_radius, "gaussian_radius", 1e-3, 1e3);
-  within(icp_max_iterations, "icp_max_iterations", 1, 10000);
-  // >= 1 cm: the cut map's grid cells are twice it, and cell coordinates of a map
-  // (50 km) must fit an int.
-  within(icp_max_correspondence_distance, "icp_max_correspondence_distance", 1e-2, 1e3);
-  positive(icp_translation_epsilon, "icp_translation_epsilon");
-  positive(icp_rotation_epsilon, "icp_rotation_epsilon");
-  if (!(std::isfinite(scale) && scale >= 0.0))
-    bad("scale", "finite and >= 0 (0: from the cut map)", scale);
-  positive(robust_kernel.scale, "robust_kernel.scale");
-  positive(heading_estimation_distance, "heading_estimation_distance");
-  positive(moving_speed, "moving_speed");
-  positive(heading_track_segment, "heading_track_segment");
-  within(heading_correction_gain, "heading_correction_gain", 0.0, 1.0);
-  positive(prior_gnss_max_sigma, "prior_gnss_max_sigma");
-  positive(prior_accel_sigma, "prior_accel_sigma");
-  positive(gnss_error_correlation_s, "gnss_error_correlation_s");
-  positive(gnss_gate_sigmas, "gnss_gate_sigmas");
-  within(gnss_gate_max_rejections, "gnss_gate_max_rejections", 1, 1e6);
-  finite(map_anchor_distance, "map_anchor_distance", "<= 0: anchor on the first fix");
-  positive(attitude.gravity_arm, "attitude.gravity_arm");
-  positive(attitude.heading_arm, "attitude.heading_arm");
-  positive(attitude.roll_pitch_stddev, "attitude.roll_pitch_stddev");
-  positive(attitude.heading_stddev, "attitude.heading_stddev");
-  positive(gnss_covariance_scale, "gnss_covariance_scale");
+  scan.validate();
+  map.validate();
+  map_index.validate();
+  icp.validate();
+  prior.validate();
+  gate.validate();
+  penalties.validate();
+  fallback.validate();
   try {
     parallelism.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("MapperConfig: parallelism: ") + e.what());
   }
-  within(static_cast<double>(min_correspondences), "min_correspondences", 0, 1e9);
-  within(min_correspondence_ratio, "min_correspondence_ratio", 0.0, 1.0);
-  positive(fallback_max_translation, "fallback_max_translation");
-  positive(fallback_max_rotation_deg, "fallback_max_rotation_deg");
-  within(static_cast<double>(min_scan_points), "min_scan_points", 0, 1e9);
+  // No rule spans two parts: each part's bounds hold whatever the others are.
 }
 
-namespace {
-
-/// One YAML key: how to read it into the config and how to print it.
-struct Field
+const std::vector<MovedConfigKey>&
+movedMapperConfigKeys()
 {
-  std::function<void(MapperConfig&, const YAML::Node&)> read;
-  std::function<std::string(const MapperConfig&)> write;
-};
-
-template <typename T>
-Field
-field(T MapperConfig::*member)
-{
-  return {[member](MapperConfig& c, const YAML::Node& n) { c.*member = n.as<T>(); },
-          [member](const MapperConfig& c) {
-            std::ostringstream os;
-            os.precision(17);
-            os << std::boolalpha << c.*member;
-            return os.str();
-          }};
-}
-
-template <typename T>
-Field
-attitudeField(T AttitudePenaltyConfig::*member)
-{
-  return {[member](MapperConfig& c, const YAML::Node& n) {
-            c.attitude.*member = n.as<T>();
-          },
-          [member](const MapperConfig& c) {
-            std::ostringstream os;
-            os.precision(17);
-            os << std::boolalpha << c.attitude.*member;
-            return os.str();
-          }};
-}
-
-template <typename T>
-Field
-parallelismField(T Parallelism::*member)
-{
-  return {[member](MapperConfig& c, const YAML::Node& n) {
-            c.parallelism.*member = n.as<T>();
-          },
-          [member](const MapperConfig& c) {
-            std::ostringstream os;
-            os << c.parallelism.*member;
-            return os.str();
-          }};
-}
-
-const std::map<std::string, Field>&
-fields()
-{
-  static const std::map<std::string, Field> f = [] {
-    std::map<std::string, Field> m;
-    m["mode"] = {[](MapperConfig& c, const YAML::Node& n) {
-                   c.mode = parseMapperMode(n.as<std::string>());
-                 },
-                 [](const MapperConfig& c) { return toString(c.mode); }};
-    m["cost_mode"] = {[](MapperConfig& c, const YAML::Node& n) {
-                        c.cost_mode = parseCostMode(n.as<std::string>());
-                      },
-                      [](const MapperConfig& c) { return costModeName(c.cost_mode); }};
-    m["min_range"] = field(&MapperConfig::min_range);
-    m["max_range"] = field(&MapperConfig::max_range);
-    m["voxel_leaf"] = field(&MapperConfig::voxel_leaf);
-    m["deskew"] = field(&MapperConfig::deskew);
-    m["deskew_use_imu"] = field(&MapperConfig::deskew_use_imu);
-    m["epsilon"] = field(&MapperConfig::epsilon);
-    m["r_max"] = field(&MapperConfig::r_max);
-    m["target_leaf"] = field(&MapperConfig::target_leaf);
-    m["tile_size"] = field(&MapperConfig::tile_size);
-    m["map_index"] = {[](MapperConfig& c, const YAML::Node& n) {
-                        c.map_index = parseMapIndex(n.as<std::string>());
-                      },
-                      [](const MapperConfig& c) { return toString(c.map_index); }};
-    m["rebuild_distance"] = field(&MapperConfig::rebuild_distance);
-    m["rebuild_max_scans"] = field(&MapperConfig::rebuild_max_scans);
-    m["gaussian_k"] = field(&MapperConfig::gaussian_k);
-    m["gaussian_radius"] = field(&MapperConfig::gaussian_radius);
-    m["gaussian_min_neighbours"] = field(&MapperConfig::gaussian_min_neighbours);
-    m["icp_max_iterations"] = field(&MapperConfig::icp_max_iterations);
-    m["icp_stop_when_objective_rises"]
-        = field(&MapperConfig::icp_stop_when_objective_rises);
-    m["icp_max_correspondence_distance"]
-        = field(&MapperConfig::icp_max_correspondence_distance);
-    m["icp_translation_epsilon"] = field(&MapperConfig::icp_translation_epsilon);
-    m["icp_rotation_epsilon"] = field(&MapperConfig::icp_rotation_epsilon);
-    m["scale"] = field(&MapperConfig::scale);
-    m["heading_estimation_distance"]
-        = field(&MapperConfig::heading_estimation_distance);
-    m["moving_speed"] = field(&MapperConfig::moving_speed);
-    m["heading_track_segment"] = field(&MapperConfig::heading_track_segment);
-    m["heading_correction_gain"] = field(&MapperConfig::heading_correction_gain);
-    m["prior_gnss_max_sigma"] = field(&MapperConfig::prior_gnss_max_sigma);
-    m["prior_accel_sigma"] = field(&MapperConfig::prior_accel_sigma);
-    m["gnss_error_correlation_s"] = field(&MapperConfig::gnss_error_correlation_s);
-    m["gnss_gate_sigmas"] = field(&MapperConfig::gnss_gate_sigmas);
-    m["gnss_gate_max_rejections"] = field(&MapperConfig::gnss_gate_max_rejections);
-    m["map_anchor_distance"] = field(&MapperConfig::map_anchor_distance);
-    m["gnss_covariance_scale"] = field(&MapperConfig::gnss_covariance_scale);
-    m["min_correspondences"] = field(&MapperConfig::min_correspondences);
-    m["min_correspondence_ratio"] = field(&MapperConfig::min_correspondence_ratio);
-    m["fallback_max_translation"] = field(&MapperConfig::fallback_max_translation);
-    m["fallback_max_rotation_deg"] = field(&MapperConfig::fallback_max_rotation_deg);
-    m["min_scan_points"] = field(&MapperConfig::min_scan_points);
-    m["attitude.gravity_arm"] = attitudeField(&AttitudePenaltyConfig::gravity_arm);
-    m["attitude.heading_arm"] = attitudeField(&AttitudePenaltyConfig::heading_arm);
-    m["attitude.roll_pitch_stddev"]
-        = attitudeField(&AttitudePenaltyConfig::roll_pitch_stddev);
-    m["attitude.heading_stddev"]
-        = attitudeField(&AttitudePenaltyConfig::heading_stddev);
-    m["attitude.correlated"] = attitudeField(&AttitudePenaltyConfig::correlated);
-    m["parallelism.threads"] = parallelismField(&Parallelism::threads);
-    m["parallelism.min_points_for_threads_gaussians"]
-        = parallelismField(&Parallelism::min_points_for_threads_gaussians);
-    m["parallelism.min_points_for_threads_search"]
-        = parallelismField(&Parallelism::min_points_for_threads_search);
-    m["parallelism.min_pairs_for_threads_accumulation"]
-        = parallelismField(&Parallelism::min_pairs_for_threads_accumulation);
-    m["robust_kernel.type"]
-        = {[](MapperConfig& c, const YAML::Node& n) {
-             c.robust_kernel.type = parseRobustKernelType(n.as<std::string>());
-           },
-           [](const MapperConfig& c) { return toString(c.robust_kernel.type); }};
-    m["robust_kernel.scale"] = {[](MapperConfig& c, const YAML::Node& n) {
-                                  c.robust_kernel.scale = n.as<double>();
-                                },
-                                [](const MapperConfig& c) {
-                                  std::ostringstream os;
-                                  os << c.robust_kernel.scale;
-                                  return os.str();
-                                }};
-    return m;
-  }();
-  return f;
-}
-
-void
-readMapping(const YAML::Node& node,
-            const std::string& prefix,
-            const std::string& path,
-            MapperConfig& config)
-{
-  std::set<std::string> seen;
-  for (const auto& kv : node) {
-    if (!kv.first.IsScalar())
-      throw std::runtime_error(path + ": a mapper config key must be a name");
-    const std::string name = kv.first.as<std::string>();
-    const std::string key = prefix + name;
-    if (!seen.insert(name).second)
-      throw std::runtime_error(path + ": mapper config key '" + key
-                               + "' is given twice");
-    const bool section
-        = key == "attitude" || key == "robust_kernel" || key == "parallelism";
-    if (section) {
-      if (!kv.second.IsMap())
-        throw std::runtime_error(path + ": mapper config key '" + key
-                                 + "' must be a mapping of its sub-keys");
-      readMapping(kv.second, key + ".", path, config);
-      continue;
-    }
-    const auto it
-        = name.find('.') == std::string::npos ? fields().find(key) : fields().end();
-    if (it == fields().end())
-      throw std::runtime_error(path + ": unknown mapper config key '" + key + "'");
-    if (!kv.second.IsScalar())
-      throw std::runtime_error(path + ": bad value for '" + key
-                               + "': expected a single value");
-    try {
-      it->second.read(config, kv.second);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": bad value for '" + key + "': " + e.what());
-    }
-  }
-}
-
-} // namespace
-
-MapperConfig
-loadMapperConfigYaml(const std::string& path)
-{
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot read mapper config: " + e.what());
-  }
-  MapperConfig config;
-  // An empty file is more likely a truncated or wrong one than a request for the
-  // defaults, which a run without --config gives.
-  if (root.IsNull())
-    throw std::runtime_error(path + ": mapper config is empty (no keys)");
-  if (!root.IsMap())
-    throw std::runtime_error(path + ": mapper config must be a YAML mapping");
-  readMapping(root, "", path, config);
-  try {
-    config.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
-  return config;
-}
-
-std::string
-toYaml(const MapperConfig& config)
-{
-  std::ostringstream os;
-  std::string section;
-  for (const auto& [key, f] : fields()) {
-    const auto dot = key.find('.');
-    if (dot == std::string::npos) {
-      os << key << ": " << f.write(config) << "\n";
-      continue;
-    }
-    const std::string head = key.substr(0, dot);
-    if (head != section) {
-      os << head << ":\n";
-      section = head;
-    }
-    os << "  " << key.substr(dot + 1) << ": " << f.write(config) << "\n";
-  }
-  return os.str();
+  // The one table of the flat layout: every former member name but `mode` and
+  // `parallelism`, in the former member order.
+  static const std::vector<MovedConfigKey> table = {
+      {"min_range", "scan.min_range"},
+      {"max_range", "scan.max_range"},
+      {"voxel_leaf", "scan.voxel_leaf"},
+      {"deskew", "scan.deskew"},
+      {"deskew_use_imu", "scan.deskew_use_imu"},
+      {"epsilon", "map.epsilon"},
+      {"r_max", "map.r_max"},
+      {"target_leaf", "map.target_leaf"},
+      {"tile_size", "map.tile_size"},
+      {"map_index", "map_index.type"},
+      {"rebuild_distance", "map_index.rebuild_distance"},
+      {"rebuild_max_scans", "map_index.rebuild_max_scans"},
+      {"gaussian_k", "map.gaussian_k"},
+      {"gaussian_radius", "map.gaussian_radius"},
+      {"gaussian_min_neighbours", "map.gaussian_min_neighbours"},
+      {"icp_max_iterations", "icp.max_iterations"},
+      {"icp_max_correspondence_distance", "icp.max_correspondence_distance"},
+      {"icp_translation_epsilon", "icp.translation_epsilon"},
+      {"icp_rotation_epsilon", "icp.rotation_epsilon"},
+      {"icp_stop_when_objective_rises", "icp.stop_when_objective_rises"},
+      {"cost_mode", "icp.cost_mode"},
+      {"scale", "icp.scale"},
+      {"robust_kernel", "icp.robust_kernel"},
+      {"heading_estimation_distance", "prior.heading_estimation_distance"},
+      {"moving_speed", "prior.moving_speed"},
+      {"heading_track_segment", "prior.heading_track_segment"},
+      {"heading_correction_gain", "prior.heading_correction_gain"},
+      {"prior_gnss_max_sigma", "prior.gnss_max_sigma"},
+      {"prior_accel_sigma", "prior.accel_sigma"},
+      {"gnss_error_correlation_s", "prior.gnss_error_correlation_s"},
+      {"gnss_gate_sigmas", "gate.sigmas"},
+      {"gnss_gate_max_rejections", "gate.max_rejections"},
+      {"map_anchor_distance", "prior.map_anchor_distance"},
+      {"attitude", "penalties.attitude"},
+      {"gnss_covariance_scale", "penalties.gnss_covariance_scale"},
+      {"min_correspondences", "fallback.min_correspondences"},
+      {"min_correspondence_ratio", "fallback.min_correspondence_ratio"},
+      {"fallback_max_translation", "fallback.max_translation"},
+      {"fallback_max_rotation_deg", "fallback.max_rotation_deg"},
+      {"min_scan_points", "scan.min_scan_points"},
+  };
+  return table;
 }
 
 } // namespace mapper

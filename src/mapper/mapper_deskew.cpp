@@ -11,7 +11,7 @@ namespace mapper {
 pcl::PointCloud<pcl::PointXYZI>::ConstPtr
 Mapper::deskewed(const io::Frame& frame, ScanReport& report) const
 {
-  if (!config_.deskew) {
+  if (!config_.scan.deskew) {
     report.deskew = "off";
     return frame.scan;
   }
@@ -31,7 +31,7 @@ Mapper::deskewed(const io::Frame& frame, ScanReport& report) const
   // ... and the rotation of the IMU over the sweep (D4's cubic through its samples,
   // or its mean rate for a slow IMU), the window widened by half the sweep's span on
   // either side so that the fit averages more samples.
-  if (config_.deskew_use_imu && !frame.imu_window.empty()) {
+  if (config_.scan.deskew_use_imu && !frame.imu_window.empty()) {
     const auto [lo, hi] = std::minmax_element(times.begin(), times.end());
     const double span = std::max(0.0, double(*hi) - double(*lo));
     const double t0 = *lo - 0.5 * span, t1 = *hi + 0.5 * span;

@@ -72,7 +72,7 @@ imuYaw(const Eigen::Quaterniond& R_world_imu)
   return std::atan2(f.y(), f.x());
 }
 
-HeadingOffsetEstimator::HeadingOffsetEstimator(const MapperConfig& config)
+HeadingOffsetEstimator::HeadingOffsetEstimator(const PriorConfig& config)
 : config_(config)
 {}
 
@@ -144,7 +144,7 @@ HeadingOffsetEstimator::add(const io::GnssFix& fix,
 std::optional<double>
 estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
                       const std::vector<io::ImuSample>& imu,
-                      const MapperConfig& config,
+                      const PriorConfig& config,
                       bool keep_correcting)
 {
   HeadingOffsetEstimator est(config);
@@ -162,8 +162,15 @@ estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
   return est.offset();
 }
 
-Prior::Prior(const MapperConfig& config, const io::Extrinsics& extrinsics)
+Prior::Prior(const PriorConfig& config,
+             const GateConfig& gate,
+             const PenaltiesConfig& penalties,
+             MapperMode mode,
+             const io::Extrinsics& extrinsics)
 : config_(config)
+, gate_(gate)
+, gnss_covariance_scale_(penalties.gnss_covariance_scale)
+, mode_(mode)
 , extrinsics_(extrinsics)
 , R_imu_scan_(
       Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
@@ -181,7 +188,7 @@ Prior::mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const
 bool
 Prior::goodForIncrement(const io::GnssFix& fix) const
 {
-  return horizontalSigma(fix) <= config_.prior_gnss_max_sigma;
+  return horizontalSigma(fix) <= config_.gnss_max_sigma;
 }
 
 bool
@@ -192,16 +199,16 @@ Prior::incrementAgreesWithMotion(const Eigen::Vector3d& t_cv,
 {
   // The innovation of the GNSS increment against the constant-velocity prediction,
   // in the metric of S = C_cv + C_increment with C_cv = (a dt^2 / 2)^2 I for an
-  // unpredicted acceleration a (1-sigma per axis). Beyond gnss_gate_sigmas it is a
+  // unpredicted acceleration a (1-sigma per axis). Beyond gate.sigmas it is a
   // jump the platform cannot have made.
-  const double s_cv = 0.5 * config_.prior_accel_sigma * dt * dt;
+  const double s_cv = 0.5 * config_.accel_sigma * dt * dt;
   const Eigen::Matrix3d S = s_cv * s_cv * Eigen::Matrix3d::Identity() + C_increment;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(S);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
     return true; // no usable uncertainty: nothing to gate on
   const Eigen::Vector3d innovation = t_gnss - t_cv;
   const double d2 = innovation.dot(ldlt.solve(innovation));
-  return d2 <= config_.gnss_gate_sigmas * config_.gnss_gate_sigmas;
+  return d2 <= gate_.sigmas * gate_.sigmas;
 }
 
 PriorEstimate
@@ -226,7 +233,7 @@ Prior::predict(const io::Frame& frame)
   Eigen::Matrix3d R = cv.linear();
   est.rotation_source = frames_ > 1 ? "constant-velocity" : "none";
   if (est.R_map_scan_imu) {
-    if (config_.mode == MapperMode::Prior || frames_ == 0 || !last_imu_) {
+    if (mode_ == MapperMode::Prior || frames_ == 0 || !last_imu_) {
       R = est.R_map_scan_imu->toRotationMatrix();
       est.rotation_source = "imu";
     } else {
@@ -241,11 +248,11 @@ Prior::predict(const io::Frame& frame)
   std::optional<io::GnssFix> fix;
   if (frame.gnss && usable(*frame.gnss)) {
     io::GnssFix f = *frame.gnss;
-    f.covariance *= config_.gnss_covariance_scale;
+    f.covariance *= gnss_covariance_scale_;
     Eigen::Vector3d predicted = cv * extrinsics_.gnss_lever_arm_scan;
     // Without penalties the map is not tied to ENU and drifts from the fixes by
     // design: gate the fix on its motion since the last accepted fix instead.
-    if (config_.mode == MapperMode::Baseline && last_fix_)
+    if (mode_ == MapperMode::Baseline && last_fix_)
       predicted = last_fix_->position_enu
                   + (cv * extrinsics_.gnss_lever_arm_scan
                      - last_fix_pose_ * extrinsics_.gnss_lever_arm_scan);
@@ -255,11 +262,9 @@ Prior::predict(const io::Frame& frame)
     // Single fixes (sigma ~3 m) an RTK fix metres away is the truth coming back, not an
     // outlier.
     const double combined = std::hypot(sigma, last_accepted_sigma_);
-    const double gate
-        = config_.gnss_gate_sigmas * combined + 1.0 + 0.5 * std::min(age, 60.0);
+    const double gate = gate_.sigmas * combined + 1.0 + 0.5 * std::min(age, 60.0);
     const bool inside = (f.position_enu - predicted).norm() <= gate;
-    if (frames_ == 0 || inside
-        || rejected_in_row_ + 1 >= config_.gnss_gate_max_rejections) {
+    if (frames_ == 0 || inside || rejected_in_row_ + 1 >= gate_.max_rejections) {
       fix = f;
       est.gnss = f;
       est.gnss_reacquired = frames_ > 0 && !inside;
@@ -275,7 +280,7 @@ Prior::predict(const io::Frame& frame)
   const Eigen::Vector3d lever = extrinsics_.gnss_lever_arm_scan;
   Eigen::Vector3d t = cv.translation();
   est.translation_source = frames_ > 1 ? "constant-velocity" : "none";
-  if (fix && (config_.mode == MapperMode::Prior || frames_ == 0)) {
+  if (fix && (mode_ == MapperMode::Prior || frames_ == 0)) {
     t = fix->position_enu - R * lever;
     est.translation_source = "gnss";
   } else if (fix && anchor_fix_ && goodForIncrement(*fix)
@@ -327,7 +332,7 @@ Prior::update(const io::Frame& frame,
     }
   }
   // The jump to the fix is not a velocity (a baseline pose never jumps to the fix).
-  if (prior.gnss_reacquired && config_.mode != MapperMode::Baseline)
+  if (prior.gnss_reacquired && mode_ != MapperMode::Baseline)
     last_delta_ = Eigen::Isometry3d::Identity();
   last_pose_ = T;
   last_stamp_ = frame.stamp;

@@ -26,10 +26,10 @@ headingFromStreams(const io::Dataset& dataset,
   }
   if (dataset.gnss().empty() || dataset.imu().empty())
     return;
-  const auto delta = estimateHeadingOffset(dataset.gnss(), dataset.imu(), config);
+  const auto delta = estimateHeadingOffset(dataset.gnss(), dataset.imu(), config.prior);
   if (delta) {
     mapper.setHeadingOffset(*delta);
-    log << "heading offset from the first " << config.heading_estimation_distance
+    log << "heading offset from the first " << config.prior.heading_estimation_distance
         << " m of GNSS track: " << *delta * 180.0 / M_PI << " deg\n";
   } else
     log << "heading offset: not enough forward GNSS track in the streams, "

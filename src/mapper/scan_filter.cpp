@@ -81,7 +81,8 @@ sortByCells(pcl::PointCloud<pcl::PointXYZ>& cloud, double cell)
 
 FilteredScan
 filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
-           const MapperConfig& config)
+           const ScanConfig& config,
+           const IcpConfig& icp)
 {
   FilteredScan out;
   out.full = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
@@ -109,7 +110,7 @@ filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
     grid.setLeafSize(leaf, leaf, leaf);
     grid.setInputCloud(out.full);
     grid.filter(*out.voxel);
-    sortByCells(*out.voxel, 2.0 * config.icp_max_correspondence_distance);
+    sortByCells(*out.voxel, 2.0 * icp.max_correspondence_distance);
   }
   return out;
 }

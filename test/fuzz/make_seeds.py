@@ -136,8 +136,19 @@ seed("ros_wire", "imu.bin",
 seed("ros_wire", "cloud_lying_length.bin",
      wire_cloud(4, 1, 12, wire_xyz, b"")[:-5] + struct.pack("<I", 0xFFFFFFF0) + b"\x01")
 
-# Mapper configuration.
+# Mapper configuration: the sections, and the former flat keys (refused, each naming its
+# new key).
 seed("mapper_config", "keys.yaml",
+     "mode: penalty\nscan:\n  min_range: 1.0\n  max_range: 80\n  voxel_leaf: 0.2\n"
+     "map:\n  epsilon: 0.1\n  r_max: 50\n  gaussian_k: 12\n"
+     "map_index: {type: incremental, rebuild_distance: 3}\n"
+     "icp:\n  max_iterations: 30\n  cost_mode: point-to-plane\n"
+     "  robust_kernel: {type: huber, scale: 3}\n"
+     "prior: {gnss_max_sigma: 0.5}\ngate: {sigmas: 5, max_rejections: 3}\n"
+     "penalties:\n  attitude:\n    gravity_arm: 10\n    heading_stddev: 0.05\n"
+     "  gnss_covariance_scale: 1\nfallback: {max_translation: 3}\n"
+     "parallelism: {threads: 1}\n")
+seed("mapper_config", "flat.yaml",
      "mode: penalty\ncost_mode: plane\nmin_range: 1.0\nmax_range: 80\nvoxel_leaf: 0.2\n"
      "epsilon: 0.1\nr_max: 50\ngaussian_k: 12\nicp_max_iterations: 30\n"
      "attitude:\n  gravity_arm: 10\n  heading_stddev: 0.05\n"

@@ -5,26 +5,31 @@ in=$1
 d=$in/cli
 mkdir -p "$d"
 
-# MapperConfig YAML files: absurd sizes, wrong types, non-finite, unknown and flat
-# keys, empty and not YAML at all.
-printf 'gaussian_k: 100000000\n' > "$d/gaussian_k_huge.yaml"
-printf 'epsilon: five centimetres\n' > "$d/epsilon_text.yaml"
-printf 'epsilon: .nan\n' > "$d/epsilon_nan.yaml"
-printf 'r_max: .inf\n' > "$d/r_max_inf.yaml"
-printf 'voxel_leaf: -0.5\n' > "$d/voxel_negative.yaml"
-printf 'min_correspondences: -1\n' > "$d/count_negative.yaml"
-printf 'icp_max_iterations: 2.5\n' > "$d/iterations_real.yaml"
-printf 'epsilon: 0.05\nvoxle_leaf: 0.5\n' > "$d/unknown_key.yaml"
-printf 'attitude.gravity_arm: 2.0\n' > "$d/flat_key.yaml"
-printf 'attitude: 2.0\n' > "$d/section_scalar.yaml"
-printf 'epsilon: [0.05, 0.1]\n' > "$d/list_value.yaml"
-printf 'epsilon: 0.05\nepsilon: 0.5\n' > "$d/twice.yaml"
-printf 'robust_kernel:\n  type: tukey\n' > "$d/kernel_unknown.yaml"
+# MapperConfig YAML files: absurd sizes, wrong types, non-finite, unknown, dotted and
+# moved (former flat) keys, sections that are not mappings, empty and not YAML at all.
+printf 'map:\n  gaussian_k: 100000000\n' > "$d/gaussian_k_huge.yaml"
+printf 'map:\n  epsilon: five centimetres\n' > "$d/epsilon_text.yaml"
+printf 'map:\n  epsilon: .nan\n' > "$d/epsilon_nan.yaml"
+printf 'map:\n  r_max: .inf\n' > "$d/r_max_inf.yaml"
+printf 'scan:\n  voxel_leaf: -0.5\n' > "$d/voxel_negative.yaml"
+printf 'fallback:\n  min_correspondences: -1\n' > "$d/count_negative.yaml"
+printf 'icp:\n  max_iterations: 2.5\n' > "$d/iterations_real.yaml"
+printf 'map:\n  epsilon: 0.05\nvoxle_leaf: 0.5\n' > "$d/unknown_key.yaml"
+printf 'scan:\n  voxle_leaf: 0.5\n' > "$d/unknown_section_key.yaml"
+printf 'penalties.attitude.gravity_arm: 2.0\n' > "$d/flat_key.yaml"
+printf 'epsilon: 0.05\n' > "$d/moved_key.yaml"
+printf 'icp_max_iterations: 30\n' > "$d/moved_icp_key.yaml"
+printf 'map_index: incremental\n' > "$d/moved_map_index.yaml"
+printf 'penalties: 2.0\n' > "$d/section_scalar.yaml"
+printf 'penalties:\n  attitude: 2.0\n' > "$d/subsection_scalar.yaml"
+printf 'map:\n  epsilon: [0.05, 0.1]\n' > "$d/list_value.yaml"
+printf 'map:\n  epsilon: 0.05\n  epsilon: 0.5\n' > "$d/twice.yaml"
+printf 'icp:\n  robust_kernel:\n    type: tukey\n' > "$d/kernel_unknown.yaml"
 printf 'mode: fast\n' > "$d/mode_unknown.yaml"
-printf 'min_range: 200\n' > "$d/min_above_max.yaml"
+printf 'scan:\n  min_range: 200\n' > "$d/min_above_max.yaml"
 : > "$d/empty.yaml"
 printf '# only a comment\n' > "$d/comment_only.yaml"
-printf 'epsilon: [0.05\n' > "$d/broken.yaml"
+printf 'map: {epsilon: [0.05\n' > "$d/broken.yaml"
 head -c 512 /dev/zero | tr '\0' '\377' > "$d/binary.yaml"
 
 # Folders and files for --out.

@@ -52,7 +52,8 @@ mapDataset(const pcl_penalty_icp::io::NativeDataset& dataset, mp::MapperMode mod
   config.mode = mode;
   const auto t0 = std::chrono::steady_clock::now();
   mp::Mapper mapper(config, dataset.info().extrinsics);
-  const auto delta = mp::estimateHeadingOffset(dataset.gnss(), dataset.imu(), config);
+  const auto delta
+      = mp::estimateHeadingOffset(dataset.gnss(), dataset.imu(), config.prior);
   if (delta)
     mapper.setHeadingOffset(*delta);
   for (std::size_t i = 0; i < dataset.size(); ++i)

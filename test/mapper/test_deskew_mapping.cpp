@@ -52,8 +52,8 @@ mapBaseline(const io::NativeDataset& ds,
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
-  config.deskew = deskew;
-  config.deskew_use_imu = use_imu;
+  config.scan.deskew = deskew;
+  config.scan.deskew_use_imu = use_imu;
   mp::Mapper mapper(config, ds.info().extrinsics);
   mp::ScanStack stack(4);
   MappedRun r;

@@ -21,11 +21,11 @@ mp::MapperConfig
 smallConfig()
 {
   mp::MapperConfig c;
-  c.r_max = 30.0;
-  c.tile_size = 10.0;
-  c.target_leaf = 0.3;
-  c.gaussian_k = 12;
-  c.gaussian_radius = 1.0;
+  c.map.r_max = 30.0;
+  c.map.tile_size = 10.0;
+  c.map.target_leaf = 0.3;
+  c.map.gaussian_k = 12;
+  c.map.gaussian_radius = 1.0;
   return c;
 }
 
@@ -33,9 +33,9 @@ ppi::GaussianEstimationParams
 paramsOf(const mp::MapperConfig& c)
 {
   ppi::GaussianEstimationParams p;
-  p.k_neighbours = c.gaussian_k;
-  p.radius = c.gaussian_radius;
-  p.min_neighbours = c.gaussian_min_neighbours;
+  p.k_neighbours = c.map.gaussian_k;
+  p.radius = c.map.gaussian_radius;
+  p.min_neighbours = c.map.gaussian_min_neighbours;
   return p;
 }
 
@@ -58,13 +58,13 @@ fromScratch(const mp::LocalMap& map, mp::TargetRef ref, const mp::MapperConfig& 
   std::vector<std::pair<float, mp::TargetRef>> all;
   for (mp::TargetRef t = 0; t < map.targetSize(); ++t) {
     const float d = (map.targetPosition(t) - p).squaredNorm();
-    if (d <= c.gaussian_radius * c.gaussian_radius)
+    if (d <= c.map.gaussian_radius * c.map.gaussian_radius)
       all.emplace_back(d, t);
   }
   std::sort(all.begin(), all.end());
-  if (all.size() > static_cast<std::size_t>(c.gaussian_k))
-    all.resize(c.gaussian_k);
-  if (all.size() < static_cast<std::size_t>(c.gaussian_min_neighbours))
+  if (all.size() > static_cast<std::size_t>(c.map.gaussian_k))
+    all.resize(c.map.gaussian_k);
+  if (all.size() < static_cast<std::size_t>(c.map.gaussian_min_neighbours))
     return ppi::PointGaussian();
   pcl::PointCloud<pcl::PointXYZ> nb;
   for (const auto& [d, t] : all)
@@ -103,8 +103,9 @@ checkSlots(const mp::IncrementalCutMap& cut)
 TEST(IncrementalCutMap, GaussiansAtInsertionMatchFromScratch)
 {
   const mp::MapperConfig c = smallConfig();
-  mp::LocalMap map(c);
-  mp::IncrementalCutMap cut(c, paramsOf(c));
+  mp::LocalMap map(c.map, c.parallelism);
+  mp::IncrementalCutMap cut(
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
   const Eigen::Vector3d sensor(0, 0, 0);
   cut.follow(map, sensor);
   map.insert(patch(-8.f, 8.f, -8.f, 8.f));
@@ -136,8 +137,9 @@ TEST(IncrementalCutMap, GaussiansAtInsertionMatchFromScratch)
 TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
 {
   const mp::MapperConfig c = smallConfig();
-  mp::LocalMap map(c);
-  mp::IncrementalCutMap cut(c, paramsOf(c));
+  mp::LocalMap map(c.map, c.parallelism);
+  mp::IncrementalCutMap cut(
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
   const Eigen::Vector3d sensor(0, 0, 0);
   cut.follow(map, sensor);
   // Every second row first: 6-11 neighbours within 1 m, not final (k = 12).
@@ -167,8 +169,9 @@ TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
 TEST(IncrementalCutMap, TilesFollowTheSensorAndComeBackUnchanged)
 {
   const mp::MapperConfig c = smallConfig();
-  mp::LocalMap map(c);
-  mp::IncrementalCutMap cut(c, paramsOf(c));
+  mp::LocalMap map(c.map, c.parallelism);
+  mp::IncrementalCutMap cut(
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
   // A 200 m strip mapped along x.
   for (double x = 0.0; x <= 200.0; x += 10.0) {
     const Eigen::Vector3d sensor(x, 0, 0);
@@ -179,8 +182,8 @@ TEST(IncrementalCutMap, TilesFollowTheSensorAndComeBackUnchanged)
   const std::size_t at_end = checkSlots(cut);
   // Loaded: every target of a tile within r_max + radius; none beyond the unload
   // radius (r_max + radius + one tile).
-  const double load = c.r_max + c.gaussian_radius;
-  const double unload = load + c.tile_size;
+  const double load = c.map.r_max + c.map.gaussian_radius;
+  const double unload = load + c.map.tile_size;
   std::size_t near = 0, far = 0;
   for (std::size_t s = 0; s < cut.cloud()->size(); ++s) {
     const Eigen::Vector3f p = (*cut.cloud())[s].getVector3fMap();

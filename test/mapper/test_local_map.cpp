@@ -17,7 +17,7 @@ namespace {
 TEST(LocalMap, EpsilonInsertionAndCut)
 {
   mp::MapperConfig config;
-  mp::LocalMap map(config);
+  mp::LocalMap map(config.map, config.parallelism);
   pcl::PointCloud<pcl::PointXYZ> pts;
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-60.f, 60.f);
@@ -35,7 +35,7 @@ TEST(LocalMap, EpsilonInsertionAndCut)
   std::vector<float> d2;
   for (std::size_t i = 0; i < all->size(); i += 3) {
     tree.nearestKSearch((*all)[i], 2, idx, d2);
-    ASSERT_GE(std::sqrt(d2[1]), config.epsilon * (1 - 1e-4));
+    ASSERT_GE(std::sqrt(d2[1]), config.map.epsilon * (1 - 1e-4));
   }
   pcl::PointCloud<pcl::PointXYZ> cut;
   std::vector<mp::TargetRef> refs;
@@ -80,7 +80,7 @@ TEST(LocalMap, PointsWithNormalsLeavesTheMapUnchanged)
 {
   // A plane no cut map has seen yet: its Gaussians are computed for the output only.
   mp::MapperConfig config;
-  mp::LocalMap map(config);
+  mp::LocalMap map(config.map, config.parallelism);
   pcl::PointCloud<pcl::PointXYZ> pts;
   for (float x = 0.f; x < 10.f; x += 0.1f)
     for (float y = 0.f; y < 10.f; y += 0.1f)

@@ -30,7 +30,7 @@ runWithPoorFirstFix(double map_anchor_distance)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::PenaltyGnss;
-  config.map_anchor_distance = map_anchor_distance;
+  config.prior.map_anchor_distance = map_anchor_distance;
   mp::Mapper mapper(config, io::Extrinsics());
   io::Frame f;
   io::GnssFix fix;
@@ -90,7 +90,7 @@ TEST(MapAnchor, WeightsByCovarianceAndFreezesAfterTheWindow)
   EXPECT_FALSE(anchor.active());
   EXPECT_FALSE(mp::MapAnchor(0.0).active());
   mp::MapperConfig config;
-  config.map_anchor_distance = std::numeric_limits<double>::quiet_NaN();
+  config.prior.map_anchor_distance = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 

@@ -104,7 +104,7 @@ TEST_F(MiniMapping, HeadingOffsetWithinThreeDegrees)
   const double truth = std::stod(runs_->dataset->sensor().at("imu_yaw_offset_deg"));
   mp::MapperConfig config;
   const auto delta = mp::estimateHeadingOffset(
-      runs_->dataset->gnss(), runs_->dataset->imu(), config);
+      runs_->dataset->gnss(), runs_->dataset->imu(), config.prior);
   ASSERT_TRUE(delta.has_value());
   std::cout << "heading offset: estimated " << *delta * 180 / M_PI << " deg, simulated "
             << truth << " deg\n";
@@ -118,7 +118,7 @@ TEST_F(MiniMapping, HeadingOffsetWithinThreeDegrees)
 TEST_F(MiniMapping, EpsilonInsertionKeepsPointsApart)
 {
   const auto& map = runs_->runs[mp::MapperMode::Penalty].map;
-  const double eps = mp::MapperConfig().epsilon;
+  const double eps = mp::MapperConfig().map.epsilon;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(map);
   pcl::Indices idx;
@@ -143,8 +143,8 @@ TEST_F(MiniMapping, CutMapPointsLieWithinRmax)
     SCOPED_TRACE(mp::toString(index));
     mp::MapperConfig config;
     config.mode = mp::MapperMode::Baseline;
-    config.r_max = 25.0;
-    config.map_index = index;
+    config.map.r_max = 25.0;
+    config.map_index.type = index;
     mp::Mapper mapper(config, runs_->dataset->info().extrinsics);
     std::size_t checked = 0;
     for (std::size_t i = 0; i < std::min<std::size_t>(60, runs_->dataset->size());
@@ -183,8 +183,8 @@ TEST_F(MiniMapping, CutMapPointsLieWithinRmax)
         EXPECT_LE(report.points_in_cut_map, cut->size());
         EXPECT_GT(report.points_in_cut_map, 0u);
       }
-      EXPECT_LE(farthest, config.r_max) << "scan " << i;
-      EXPECT_GT(farthest, 0.5 * config.r_max) << "scan " << i;
+      EXPECT_LE(farthest, config.map.r_max) << "scan " << i;
+      EXPECT_GT(farthest, 0.5 * config.map.r_max) << "scan " << i;
       ++checked;
     }
     EXPECT_GT(checked, 50u);

@@ -25,17 +25,17 @@ TEST(MapperConfig, ModesAndYaml)
   fs::create_directories(dir);
   {
     std::ofstream f(dir / "ok.yaml");
-    f << "mode: baseline\nepsilon: 0.1\nattitude:\n  heading_stddev: 0.02\n"
-         "robust_kernel: {type: cauchy, scale: 2}\n";
+    f << "mode: baseline\nmap:\n  epsilon: 0.1\npenalties:\n  attitude:\n"
+         "    heading_stddev: 0.02\nicp:\n  robust_kernel: {type: cauchy, scale: 2}\n";
   }
   const auto c = mp::loadMapperConfigYaml((dir / "ok.yaml").string());
   EXPECT_EQ(c.mode, mp::MapperMode::Baseline);
-  EXPECT_DOUBLE_EQ(c.epsilon, 0.1);
-  EXPECT_DOUBLE_EQ(c.attitude.heading_stddev, 0.02);
-  EXPECT_EQ(c.robust_kernel.type, pcl_penalty_icp::RobustKernelType::Cauchy);
+  EXPECT_DOUBLE_EQ(c.map.epsilon, 0.1);
+  EXPECT_DOUBLE_EQ(c.penalties.attitude.heading_stddev, 0.02);
+  EXPECT_EQ(c.icp.robust_kernel.type, pcl_penalty_icp::RobustKernelType::Cauchy);
   {
     std::ofstream f(dir / "bad.yaml");
-    f << "epsilon: 0.1\nr_maxx: 50\n";
+    f << "map:\n  epsilon: 0.1\nr_maxx: 50\n";
   }
   try {
     mp::loadMapperConfigYaml((dir / "bad.yaml").string());
@@ -50,9 +50,9 @@ TEST(MapperConfig, ModesAndYaml)
   }
   const auto c2 = mp::loadMapperConfigYaml((dir / "round.yaml").string());
   EXPECT_EQ(c2.mode, c.mode);
-  EXPECT_DOUBLE_EQ(c2.epsilon, c.epsilon);
+  EXPECT_DOUBLE_EQ(c2.map.epsilon, c.map.epsilon);
   mp::MapperConfig bad;
-  bad.epsilon = -1;
+  bad.map.epsilon = -1;
   EXPECT_THROW(mp::Mapper(bad, io::Extrinsics()), std::invalid_argument);
   fs::remove_all(dir);
 }

@@ -46,7 +46,7 @@ TEST_F(SkidooMapping, BaselineDoesNotCloseTheLoop)
   EXPECT_GE(gap_base, 3.0 * gap_pen);
   EXPECT_GE(ate_base, 3.0 * ate_pen);
   // The baseline's drift left ICP's reach: the loop stays open.
-  EXPECT_GE(gap_base, mp::MapperConfig().icp_max_correspondence_distance);
+  EXPECT_GE(gap_base, mp::MapperConfig().icp.max_correspondence_distance);
   EXPECT_EQ(runs_->runs.at(mp::MapperMode::Penalty).fallbacks, 0u);
 }
 

@@ -25,7 +25,7 @@ mapBox(mp::MapIndex index, int threads)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
-  config.map_index = index;
+  config.map_index.type = index;
   config.parallelism.threads = threads;
   config.parallelism.min_points_for_threads_gaussians = 64; // every stage in parallel
   config.parallelism.min_points_for_threads_search = 64;

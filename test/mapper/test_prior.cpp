@@ -16,11 +16,12 @@ TEST(Prior, GateAcceptsTheFixAgainAfterRepeatedRejections)
   // Prior mode, RTK-quality fixes: the platform stands at the origin, then the fixes
   // jump 50 m (a real jump: say, the first fixes were a multipath outlier). A gate
   // that only widened with age would reject them for ~100 s; after
-  // gnss_gate_max_rejections in a row the next one is taken.
+  // gate.max_rejections in a row the next one is taken.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Prior;
-  ASSERT_EQ(config.gnss_gate_max_rejections, 3);
-  mp::Prior prior(config, io::Extrinsics());
+  ASSERT_EQ(config.gate.max_rejections, 3);
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   io::GnssFix fix;
   fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
   io::Frame f;
@@ -44,7 +45,7 @@ TEST(Prior, GateAcceptsTheFixAgainAfterRepeatedRejections)
   EXPECT_NEAR(x[3], 0.0, 1e-9); // held at the prediction while rejecting
   EXPECT_NEAR(x[4], 50.0, 1e-9);
   EXPECT_NEAR(x[6], 50.0, 1e-9);
-  config.gnss_gate_max_rejections = 0;
+  config.gate.max_rejections = 0;
   EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 
@@ -56,7 +57,8 @@ TEST(Prior, BaselineGatesTheFixOnItsMotionNotOnTheDriftedPose)
   // would lose the GNSS increment; gated on their motion they all pass.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
-  mp::Prior prior(config, io::Extrinsics());
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   io::GnssFix fix;
   fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
   io::Frame f;
@@ -89,7 +91,8 @@ TEST(Prior, FloatFixJumpDoesNotMoveThePriorButRtkIncrementsDo)
   for (const bool rtk : {false, true}) {
     mp::MapperConfig config;
     config.mode = mp::MapperMode::Penalty;
-    mp::Prior prior(config, io::Extrinsics());
+    mp::Prior prior(
+        config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
     io::GnssFix fix;
     const double s = rtk ? 0.02 : 0.3;
     fix.covariance = Eigen::Vector3d(s * s, s * s, 3 * s * s).asDiagonal();
@@ -122,10 +125,10 @@ TEST(Prior, FloatFixJumpDoesNotMoveThePriorButRtkIncrementsDo)
     }
   }
   mp::MapperConfig config;
-  config.prior_accel_sigma = 0.0;
+  config.prior.accel_sigma = 0.0;
   EXPECT_THROW(config.validate(), std::invalid_argument);
   config = mp::MapperConfig();
-  config.gnss_error_correlation_s = -1.0;
+  config.prior.gnss_error_correlation_s = -1.0;
   EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 
@@ -137,7 +140,7 @@ TEST(HeadingOffset, FixedOffsetOfATrueHeadingImuIsNeverCorrected)
   // deg, which the estimator corrects toward. With the offset fixed (an INS gives
   // true heading) the same track changes nothing.
   mp::MapperConfig config;
-  mp::HeadingOffsetEstimator corrected(config), fixed(config);
+  mp::HeadingOffsetEstimator corrected(config.prior), fixed(config.prior);
   corrected.setOffset(0.0);
   fixed.setOffset(0.0, true);
   const Eigen::Quaterniond R(

@@ -35,7 +35,7 @@ TEST(HeadingOffset, RecoversOffsetInjectedIntoRealKittiOxts)
     for (auto& s : imu)
       s.orientation = off * s.orientation;
     mp::MapperConfig config;
-    const auto est = mp::estimateHeadingOffset(ds->gnss(), imu, config);
+    const auto est = mp::estimateHeadingOffset(ds->gnss(), imu, config.prior);
     ASSERT_TRUE(est.has_value());
     std::cout << "KITTI OXTS: injected " << inject_deg << " deg, estimated "
               << *est * 180 / M_PI << " deg\n";
@@ -52,8 +52,8 @@ TEST(RealData, Kitti360BaselineWithConstantVelocityPrior)
   ASSERT_EQ(ds->size(), 30u);
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
-  config.epsilon = 0.1;
-  config.min_range = 3.0;
+  config.map.epsilon = 0.1;
+  config.scan.min_range = 3.0;
   mp::Mapper mapper(config, ds->info().extrinsics);
   mp::MapperConfig stack_config = config;
   stack_config.mode = mp::MapperMode::Prior; // no GNSS/IMU: every scan at the prior

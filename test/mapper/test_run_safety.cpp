@@ -221,7 +221,7 @@ TEST_F(OutputFolderTest, RemovesWhatKilledRunsLeft)
 TEST(MapperConfigBounds, AbsurdGaussianKIsRefusedByName)
 {
   MapperConfig c;
-  c.gaussian_k = 100000000;
+  c.map.gaussian_k = 100000000;
   try {
     c.validate();
     ADD_FAILURE() << "accepted";
@@ -231,7 +231,7 @@ TEST(MapperConfigBounds, AbsurdGaussianKIsRefusedByName)
         << e.what();
   }
   c = MapperConfig();
-  c.r_max = std::nan("");
+  c.map.r_max = std::nan("");
   EXPECT_THROW(c.validate(), std::invalid_argument);
   EXPECT_NO_THROW(MapperConfig().validate());
 }

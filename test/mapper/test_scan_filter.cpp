@@ -15,9 +15,9 @@ namespace {
 TEST(ScanFilter, DropsNonFiniteAndCropsTheRange)
 {
   mp::MapperConfig config;
-  config.min_range = 1.5;
-  config.max_range = 100.0;
-  config.voxel_leaf = 0.5;
+  config.scan.min_range = 1.5;
+  config.scan.max_range = 100.0;
+  config.scan.voxel_leaf = 0.5;
   auto scan = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   auto add = [&](float x, float y, float z) {
     pcl::PointXYZI p;
@@ -35,7 +35,7 @@ TEST(ScanFilter, DropsNonFiniteAndCropsTheRange)
   for (int i = 0; i < 10; ++i)
     add(10.f + 0.01f * i, 5.f, 0.f); // one voxel
   add(20.f, 5.f, 0.f);
-  const mp::FilteredScan f = mp::filterScan(scan, config);
+  const mp::FilteredScan f = mp::filterScan(scan, config.scan, config.icp);
   EXPECT_EQ(f.raw_points, scan->size());
   EXPECT_EQ(f.non_finite, 2u);
   ASSERT_EQ(f.full->size(), 13u);
@@ -46,12 +46,12 @@ TEST(ScanFilter, DropsNonFiniteAndCropsTheRange)
   }
   EXPECT_EQ(f.voxel->size(), 4u);
   // Null, empty and all-NaN scans give empty clouds, not an error.
-  EXPECT_TRUE(mp::filterScan(nullptr, config).full->empty());
+  EXPECT_TRUE(mp::filterScan(nullptr, config.scan, config.icp).full->empty());
   auto nans = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   nans->resize(5);
   for (auto& p : *nans)
     p.x = p.y = p.z = nan;
-  const mp::FilteredScan g = mp::filterScan(nans, config);
+  const mp::FilteredScan g = mp::filterScan(nans, config.scan, config.icp);
   EXPECT_EQ(g.non_finite, 5u);
   EXPECT_TRUE(g.full->empty() && g.voxel->empty());
 }

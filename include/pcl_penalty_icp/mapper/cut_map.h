@@ -12,16 +12,18 @@ namespace pcl_penalty_icp {
 namespace mapper {
 
 /** \brief Holds the current cut map. The ball is gathered with radius
- * r_max - rebuild_distance - fallback_max_translation around the sensor (prior) and
- * rebuilt once the sensor moved more than rebuild_distance from where it was built (or
- * after rebuild_max_scans scans), so every target point used lies within r_max of the
- * sensor's final pose (at most fallback_max_translation from the prior) while the
- * kd-tree is built once per rebuild, not once per scan. r_max <= 0: the whole map (no
- * cut). */
+ * map.r_max - map_index.rebuild_distance - fallback.max_translation around the sensor
+ * (prior) and rebuilt once the sensor moved more than rebuild_distance from where it
+ * was built (or after rebuild_max_scans scans), so every target point used lies within
+ * r_max of the sensor's final pose (at most fallback.max_translation from the prior)
+ * while the kd-tree is built once per rebuild, not once per scan. r_max <= 0: the whole
+ * map (no cut). */
 class CutMap
 {
 public:
-  explicit CutMap(const MapperConfig& config);
+  CutMap(const MapConfig& map,
+         const MapIndexConfig& index,
+         const FallbackConfig& fallback);
 
   /** \brief Rebuilds from `map` if needed for a sensor at `sensor`; returns true when
    * it rebuilt. `force`: rebuild regardless. */
@@ -72,7 +74,7 @@ public:
   }
 
 private:
-  MapperConfig config_;
+  MapIndexConfig index_;
   double radius_ = 0.0;
   bool valid_ = false;
   int scans_since_build_ = 0;

@@ -42,7 +42,7 @@ namespace mapper {
  *   the points counted reach a quarter of those its Gaussian was computed from, it is
  *   recomputed (a Gaussian from k points is final). A Gaussian whose ball reaches an
  *   unloaded tile is recomputed when that tile loads.
- * - Cut: the grid answers only within r_max - fallback_max_translation of the prior
+ * - Cut: the grid answers only within r_max - fallback.max_translation of the prior
  *   (TargetGrid::setBall), so every target used lies within r_max of the final pose.
  * r_max <= 0: every tile is loaded and the ball is off (no cut). */
 class IncrementalCutMap
@@ -50,7 +50,15 @@ class IncrementalCutMap
 public:
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-  IncrementalCutMap(const MapperConfig& config, const GaussianEstimationParams& params);
+  /** \brief An empty cut map: tiles and radii from `map` and `fallback`, how often the
+   * scale is re-measured from `index`, the search's cells from `icp`'s correspondence
+   * distance, the Gaussians by `params` with `parallelism`. */
+  IncrementalCutMap(const MapConfig& map,
+                    const MapIndexConfig& index,
+                    const IcpConfig& icp,
+                    const FallbackConfig& fallback,
+                    const Parallelism& parallelism,
+                    const GaussianEstimationParams& params);
 
   /** \brief Loads and unloads tiles for a sensor (prior) at `sensor` and sets the
    * search ball; returns how many tiles it loaded or unloaded. */

@@ -44,7 +44,9 @@ public:
   using Ptr = pcl::shared_ptr<LocalMap>;
   using ConstPtr = pcl::shared_ptr<const LocalMap>;
 
-  explicit LocalMap(const MapperConfig& config);
+  /** \brief An empty map; `parallelism` for the epsilon test of an insertion and the
+   * Gaussians. */
+  LocalMap(const MapConfig& config, const Parallelism& parallelism);
 
   /** \brief Inserts the points (map frame) farther than epsilon from every map
    * point and from each other; non-finite points are skipped. Returns how many

@@ -78,12 +78,12 @@ public:
    *
    * Documented fallbacks (never an exception for bad data):
    *  - a stamp not after the previous one: the frame is skipped (report.skipped);
-   *  - fewer than min_scan_points after filtering (empty scan, all NaN): the pose is
-   * the prior and nothing is inserted;
+   *  - fewer than scan.min_scan_points after filtering (empty scan, all NaN): the pose
+   * is the prior and nothing is inserted;
    *  - no GNSS fix: no penalty, constant-velocity translation; no IMU: constant
    *    velocity rotation;
    *  - ICP not converged, too few correspondences, or a result farther from the prior
-   *    than fallback_max_translation / fallback_max_rotation_deg: the pose is the prior
+   *    than fallback.max_translation / fallback.max_rotation_deg: the pose is the prior
    *    and the scan is not inserted (the map is not corrupted). A translation beyond
    *    the limit that lands within 3 sigma of the GNSS fix is accepted: that is the
    *    penalty pulling the pose back after poor fixes (the cut map was gathered around
@@ -118,7 +118,7 @@ public:
   pcl::PointCloud<pcl::PointXYZ>::Ptr mapPoints() const;
   /** \brief o, p_enu = p_map + o: where the map frame (localMap(), cutMap(), the
    * registration) lies in ENU. Estimated over the first
-   * MapperConfig::map_anchor_distance metres (see MapAnchor), then fixed; 0 in Prior
+   * PriorConfig::map_anchor_distance metres (see MapAnchor), then fixed; 0 in Prior
    * mode. */
   const Eigen::Vector3d&
   mapOffset() const
@@ -177,7 +177,8 @@ public:
   }
   /** \brief Sets the offset before the first frame (e.g. from estimateHeadingOffset()
    * on the whole streams). Without it the offset is estimated online and the raw
-   * magnetometer heading is used until heading_estimation_distance of track was seen.
+   * magnetometer heading is used until prior.heading_estimation_distance of track was
+   * seen.
    * `fixed` keeps it: no online correction (a true-heading IMU has no offset to
    * estimate). */
   void

@@ -40,7 +40,7 @@ double wrapAngle(double a);
 class HeadingOffsetEstimator
 {
 public:
-  explicit HeadingOffsetEstimator(const MapperConfig& config);
+  explicit HeadingOffsetEstimator(const PriorConfig& config);
 
   /** \brief Feeds one fix with the IMU orientation at its stamp. Returns true when
    * the fix completed an observation. Fixes must come in stamp order (older ones are
@@ -75,7 +75,7 @@ public:
   }
 
 private:
-  MapperConfig config_;
+  PriorConfig config_;
   bool known_ = false;
   bool fixed_ = false;
   double offset_ = 0.0;
@@ -93,7 +93,7 @@ private:
  * `keep_correcting` the offset returned is the one at the end of the streams. */
 std::optional<double> estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
                                             const std::vector<io::ImuSample>& imu,
-                                            const MapperConfig& config,
+                                            const PriorConfig& config,
                                             bool keep_correcting = false);
 
 /** \brief What the prior knows about one scan. */
@@ -108,10 +108,10 @@ struct PriorEstimate
       translation_source; ///< "gnss", "gnss-increment", "constant-velocity", "none"
   std::string rotation_source; ///< "imu", "imu-increment", "constant-velocity", "none"
   bool gnss_rejected = false;  ///< a fix was there but failed the gate
-  /// The fix failed the gate but was accepted after gnss_gate_max_rejections in a row.
+  /// The fix failed the gate but was accepted after gate.max_rejections in a row.
   bool gnss_reacquired = false;
   /// The fix's translation increment disagreed with the constant-velocity motion
-  /// (beyond gnss_gate_sigmas): the prior kept constant velocity.
+  /// (beyond gate.sigmas): the prior kept constant velocity.
   bool gnss_increment_rejected = false;
 };
 
@@ -120,22 +120,28 @@ struct PriorEstimate
  * In `Prior` mode the pose is absolute: position from the fix (antenna minus the
  * lever arm), attitude from the IMU with the corrected heading. In the ICP modes it
  * is the last estimate moved by the GNSS translation increment (both fixes good:
- * sigma_h <= prior_gnss_max_sigma, at most 1 s apart) and turned by the IMU rotation
+ * sigma_h <= prior.gnss_max_sigma, at most 1 s apart) and turned by the IMU rotation
  * change; without them, constant velocity. An increment that disagrees with the
- * constant-velocity motion beyond gnss_gate_sigmas (covariances: the two fixes',
- * decorrelated over MapperConfig::gnss_error_correlation_s, and an unpredicted
- * acceleration MapperConfig::prior_accel_sigma) is a jump the platform cannot have
+ * constant-velocity motion beyond gate.sigmas (covariances: the two fixes',
+ * decorrelated over PriorConfig::gnss_error_correlation_s, and an unpredicted
+ * acceleration PriorConfig::accel_sigma) is a jump the platform cannot have
  * made: a multipath outlier the receiver's covariance does not cover, or a float fix
  * turning RTK. It is not handed to ICP as a start metres off; constant velocity is
  * used instead, and the fix does not become the next increment's anchor.
  *
- * The gate (MapperConfig::gnss_gate_sigmas) compares a fix with the predicted antenna
+ * The gate (GateConfig::sigmas) compares a fix with the predicted antenna
  * position; in Baseline mode, whose map is not tied to ENU, with the last accepted fix
  * moved by the predicted motion since then. */
 class Prior
 {
 public:
-  Prior(const MapperConfig& config, const io::Extrinsics& extrinsics);
+  /** \brief `penalties` for PenaltiesConfig::gnss_covariance_scale, which scales the
+   * fixes' covariances before the gate (and in PriorEstimate::gnss). */
+  Prior(const PriorConfig& config,
+        const GateConfig& gate,
+        const PenaltiesConfig& penalties,
+        MapperMode mode,
+        const io::Extrinsics& extrinsics);
 
   /** \brief Prediction for `frame` (also feeds the heading estimator). */
   PriorEstimate predict(const io::Frame& frame);
@@ -182,7 +188,10 @@ private:
                                  const Eigen::Matrix3d& C_increment,
                                  double dt) const;
 
-  MapperConfig config_;
+  PriorConfig config_;
+  GateConfig gate_;
+  double gnss_covariance_scale_;
+  MapperMode mode_;
   io::Extrinsics extrinsics_;
   Eigen::Quaterniond R_imu_scan_;
   HeadingOffsetEstimator heading_;

@@ -36,7 +36,7 @@ struct RunOptions
   std::size_t first = 0;     ///< first scan index
   std::size_t max_scans = 0; ///< stop after this many mapped scans (0: all)
   /// Estimate the heading offset from the dataset's whole GNSS/IMU streams
-  /// before mapping (first heading_estimation_distance of forward track). Off:
+  /// before mapping (first prior.heading_estimation_distance of forward track). Off:
   /// online.
   bool heading_from_streams = true;
   bool write_map = true;       ///< map.pcd (the largest output)

@@ -25,10 +25,11 @@ struct FilteredScan
  * consecutive neighbour queries of its points read the same map cells. */
 void sortByCells(pcl::PointCloud<pcl::PointXYZ>& cloud, double cell);
 
-/** \brief Filters a scan (the voxel copy sorted by sortByCells, in cells of twice the
- * ICP's correspondence distance; null or empty gives empty clouds). */
+/** \brief Filters a scan by `config` (the voxel copy sorted by sortByCells, in cells
+ * of twice `icp.max_correspondence_distance`; null or empty gives empty clouds). */
 FilteredScan filterScan(const pcl::PointCloud<pcl::PointXYZI>::ConstPtr& scan,
-                        const MapperConfig& config);
+                        const ScanConfig& config,
+                        const IcpConfig& icp);
 
 } // namespace mapper
 } // namespace pcl_penalty_icp

@@ -31,7 +31,7 @@ struct SimulationConfig
   std::size_t max_scans = 0; ///< stop after this many written scans (0 = all)
   double snow_rate = 0.0;    ///< probability per ray of a falling-flake return
   /// Per-column poses and per-point times, as a real spinning lidar reports them (on
-  /// by default: real sensors distort; the mapper deskews, MapperConfig::deskew).
+  /// by default: real sensors distort; the mapper deskews, ScanConfig::deskew).
   bool motion_distortion = true;
   double start_stamp = 1551398400.0; ///< s (2019-03-01 UTC)
   double start_heading_deg = 0.0;    ///< ENU heading of the first leg
