@@ -59,7 +59,7 @@ imuYaw(const Eigen::Quaterniond& R_world_imu)
   return std::atan2(f.y(), f.x());
 }
 
-HeadingOffsetEstimator::HeadingOffsetEstimator(const MapperConfig& config)
+HeadingOffsetEstimator::HeadingOffsetEstimator(const PriorConfig& config)
 : config_(config)
 {}
 
@@ -145,7 +145,7 @@ HeadingOffsetEstimator::add(const io::GnssFix& fix,
 std::optional<double>
 estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
                       const std::vector<io::ImuSample>& imu,
-                      const MapperConfig& config,
+                      const PriorConfig& config,
                       bool keep_correcting)
 {
   HeadingOffsetEstimator est(config);

@@ -27,28 +27,33 @@ scaleRotation(const Eigen::Matrix3d& R, double r)
 }
 
 PoseFilterNoise
-filterNoise(const MapperConfig& c)
+filterNoise(const PriorConfig& c, MapperMode mode)
 {
   PoseFilterNoise n;
-  n.accel_sigma = c.prior_accel_sigma;
-  n.initial_velocity_sigma = c.prior_initial_velocity_sigma;
+  n.accel_sigma = c.accel_sigma;
+  n.initial_velocity_sigma = c.initial_velocity_sigma;
   // Without registrations nothing tells the map's offset from the position.
-  n.map_drift_sigma = modeRow(c.mode).map_offset_state ? c.prior_map_drift_sigma : 0.0;
+  n.map_drift_sigma = modeRow(mode).map_offset_state ? c.map_drift_sigma : 0.0;
   return n;
 }
 
 } // namespace
 
-Prior::Prior(const MapperConfig& config, const io::Extrinsics& extrinsics)
+Prior::Prior(const PriorConfig& config,
+             const GateConfig& gate,
+             const PenaltiesConfig& penalties,
+             MapperMode mode,
+             const io::Extrinsics& extrinsics)
 : config_(config)
-, row_(modeRow(config.mode))
+, penalties_(penalties)
+, row_(modeRow(mode))
 , extrinsics_(extrinsics)
 , R_imu_scan_(
       Eigen::Quaterniond(extrinsics.T_scan_imu.linear()).conjugate().normalized())
 , heading_(config)
-, filter_(filterNoise(config))
+, filter_(filterNoise(config, mode))
 , predicted_(filter_)
-, gate_(config.gnss_gate_sigmas, config.gnss_gate_max_rejections)
+, gate_(gate.sigmas, gate.evidence)
 {}
 
 Eigen::Quaterniond
@@ -80,16 +85,16 @@ Prior::predict(const io::Frame& frame)
     R = est.R_map_scan_imu->toRotationMatrix();
     est.rotation_source = "imu";
     est.rotation_sigma
-        = std::max(frame.imu->rpy_stddev.maxCoeff(), config_.attitude.heading_stddev);
+        = std::max(frame.imu->rpy_stddev.maxCoeff(), penalties_.attitude.heading_stddev);
   } else if (est.R_map_scan_imu) {
     const Eigen::Quaterniond prev = mapScanFromImu(*last_imu_);
     R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix() * R;
     est.rotation_source = "imu-increment";
-    est.rotation_sigma = config_.prior_imu_rotation_rate_sigma * dt;
+    est.rotation_sigma = config_.imu_rotation_rate_sigma * dt;
   } else if (frames_ > 1 && last_dt_ > 0.0 && dt > 0.0) {
     R = R * scaleRotation(last_delta_.linear(), std::min(dt / last_dt_, 5.0));
     est.rotation_source = "constant-velocity";
-    est.rotation_sigma = config_.prior_angular_accel_sigma * dt * dt;
+    est.rotation_sigma = config_.angular_accel_sigma * dt * dt;
   }
 
   // Position: the filter's prediction (F1, F2), then the fix through the gate (F3).
@@ -100,7 +105,7 @@ Prior::predict(const io::Frame& frame)
   const Eigen::Vector3d lever = R * extrinsics_.gnss_lever_arm_scan;
   if (row_.gnss_filter && frame.gnss && usable(*frame.gnss)) {
     io::GnssFix f = *frame.gnss;
-    f.covariance *= config_.gnss_covariance_scale;
+    f.covariance *= penalties_.gnss_covariance_scale;
     if (!filter_.initialised()) {
       // The first fix starts the filter (and defines the map frame's offset).
       filter_.initialise(f.position_enu - lever, f.covariance);

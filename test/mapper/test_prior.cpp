@@ -35,12 +35,12 @@ TEST(Prior, AJumpOfTheFixesIsAcceptedOnTheStatedEvidence)
 {
   // Prior mode, RTK-quality fixes: the platform stands at the origin, then the fixes
   // jump 50 m and stay there (say, the first fixes were a multipath outlier). The gate
-  // rejects the first two and accepts the third, when gnss_gate_max_rejections (3)
+  // rejects the first two and accepts the third, when gate.evidence (3)
   // innovations in a row agree with each other.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Prior;
-  ASSERT_EQ(config.gnss_gate_max_rejections, 3);
-  mp::Prior prior(config, io::Extrinsics());
+  ASSERT_EQ(config.gate.evidence, 3);
+  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   std::vector<bool> rejected, reacquired;
   std::vector<double> x;
   for (int k = 0; k < 7; ++k) {
@@ -59,8 +59,10 @@ TEST(Prior, AJumpOfTheFixesIsAcceptedOnTheStatedEvidence)
   EXPECT_NEAR(x[3], 0.0, 0.05); // held at the prediction while rejecting
   EXPECT_NEAR(x[4], 50.0, 0.05);
   EXPECT_NEAR(x[6], 50.0, 0.05);
-  config.gnss_gate_max_rejections = 0;
-  EXPECT_THROW(mp::Prior(config, io::Extrinsics()), std::invalid_argument);
+  config.gate.evidence = 0;
+  EXPECT_THROW(
+      mp::Prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics()),
+      std::invalid_argument);
 }
 
 TEST(Prior, OneOutlierFixIsRejectedAndSingleGradeFixesAreAllUsed)
@@ -72,7 +74,7 @@ TEST(Prior, OneOutlierFixIsRejectedAndSingleGradeFixesAreAllUsed)
   for (double sigma : {0.02, 1.5}) {
     mp::MapperConfig config;
     config.mode = mp::MapperMode::Prior;
-    mp::Prior prior(config, io::Extrinsics());
+    mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
     std::mt19937 rng(7);
     std::normal_distribution<double> n(0.0, sigma);
     double err2_fix = 0.0, err2_prior = 0.0;
@@ -112,7 +114,7 @@ TEST(Prior, BaselineFollowsTheRegistrationsWhileTheMapDriftsFromTheFixes)
   // offset b walks with the distance) and the prediction follows the map.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
-  mp::Prior prior(config, io::Extrinsics());
+  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   for (int k = 0; k < 150; ++k) {
     const io::Frame f = frameWithFix(0.1 * k, Eigen::Vector3d(k, 0, 0), 0.02);
     const mp::PriorEstimate est = prior.predict(f);
@@ -133,7 +135,7 @@ TEST(Prior, RegistrationOutsideTheGateIsRejected)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Penalty;
-  mp::Prior prior(config, io::Extrinsics());
+  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   mp::PriorEstimate est;
   for (int k = 0; k < 30; ++k) {
     const io::Frame f = frameWithFix(0.1 * k, Eigen::Vector3d(0.5 * k, 0, 0), 0.02);
@@ -165,7 +167,7 @@ TEST(Prior, PreciseFixesAfterADegradedStretchAreUsedAgain)
   // again; the position is not thrown to them.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Penalty;
-  mp::Prior prior(config, io::Extrinsics());
+  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
   int rtk_used = 0, rtk_seen = 0;
@@ -205,7 +207,7 @@ TEST(HeadingOffset, FixedOffsetOfATrueHeadingImuIsNeverCorrected)
   // deg, which the estimator corrects toward. With the offset fixed (an INS gives
   // true heading) the same track changes nothing.
   mp::MapperConfig config;
-  mp::HeadingOffsetEstimator corrected(config), fixed(config);
+  mp::HeadingOffsetEstimator corrected(config.prior), fixed(config.prior);
   corrected.setOffset(0.0);
   fixed.setOffset(0.0, true);
   const Eigen::Quaterniond R(

@@ -42,7 +42,7 @@ double wrapAngle(double a);
 class HeadingOffsetEstimator
 {
 public:
-  explicit HeadingOffsetEstimator(const MapperConfig& config);
+  explicit HeadingOffsetEstimator(const PriorConfig& config);
 
   /** \brief Feeds one fix with the IMU orientation at its stamp. Returns true when
    * the fix completed an observation. Fixes must come in stamp order (older ones are
@@ -83,7 +83,7 @@ public:
   }
 
 private:
-  MapperConfig config_;
+  PriorConfig config_;
   bool known_ = false;
   bool fixed_ = false;
   double offset_ = 0.0;
@@ -103,7 +103,7 @@ private:
  * `keep_correcting` the offset returned is the one at the end of the streams. */
 std::optional<double> estimateHeadingOffset(const std::vector<io::GnssFix>& gnss,
                                             const std::vector<io::ImuSample>& imu,
-                                            const MapperConfig& config,
+                                            const PriorConfig& config,
                                             bool keep_correcting = false);
 
 } // namespace mapper

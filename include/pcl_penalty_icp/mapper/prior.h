@@ -64,7 +64,11 @@ class Prior
 {
 public:
   /** \throws std::invalid_argument for an invalid gate setting. */
-  Prior(const MapperConfig& config, const io::Extrinsics& extrinsics);
+  Prior(const PriorConfig& config,
+        const GateConfig& gate,
+        const PenaltiesConfig& penalties,
+        MapperMode mode,
+        const io::Extrinsics& extrinsics);
 
   /** \brief Prediction for `frame` (also feeds the heading estimator). */
   PriorEstimate predict(const io::Frame& frame);
@@ -127,7 +131,8 @@ public:
 private:
   Eigen::Quaterniond mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const;
 
-  MapperConfig config_;
+  PriorConfig config_;
+  PenaltiesConfig penalties_;
   ModeRow row_;
   io::Extrinsics extrinsics_;
   Eigen::Quaterniond R_imu_scan_;
