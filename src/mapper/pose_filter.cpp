@@ -53,10 +53,17 @@ PoseFilter::initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_first)
 }
 
 void
-PoseFilter::predict(double dt)
+PoseFilter::predict(double dt, const Eigen::Matrix3d& R_turn, double heading_sigma)
 {
   if (!initialised_ || !(dt > 0.0) || !std::isfinite(dt))
     return;
+  if (R_turn.allFinite() && !R_turn.isIdentity(0.0)) {
+    // F1': v <- R_turn v, its covariance rows and columns with it.
+    Matrix9d G = Matrix9d::Identity();
+    G.block<3, 3>(3, 3) = R_turn;
+    x_ = G * x_;
+    P_ = G * P_ * G.transpose();
+  }
   // F1: p += v dt.
   const Eigen::Vector3d travel = x_.segment<3>(3) * dt;
   x_.segment<3>(0) += travel;
@@ -70,9 +77,12 @@ PoseFilter::predict(double dt)
   P_.block<3, 3>(0, 3) += q * dt * dt * dt / 2.0 * I;
   P_.block<3, 3>(3, 0) += q * dt * dt * dt / 2.0 * I;
   P_.block<3, 3>(3, 3) += q * dt * dt * I;
-  if (has_offset_state_)
+  if (has_offset_state_) {
+    const double d = travel.norm();
+    const double h = std::isfinite(heading_sigma) ? heading_sigma * d : 0.0;
     P_.block<3, 3>(6, 6)
-        += noise_.map_drift_sigma * noise_.map_drift_sigma * travel.norm() * I;
+        += (noise_.map_drift_sigma * noise_.map_drift_sigma * d + h * h) * I;
+  }
 }
 
 Innovation

@@ -84,8 +84,8 @@ Prior::predict(const io::Frame& frame)
   if (est.R_map_scan_imu && (!row_.registration || frames_ == 0 || !last_imu_)) {
     R = est.R_map_scan_imu->toRotationMatrix();
     est.rotation_source = "imu";
-    est.rotation_sigma
-        = std::max(frame.imu->rpy_stddev.maxCoeff(), penalties_.attitude.heading_stddev);
+    est.rotation_sigma = std::max(frame.imu->rpy_stddev.maxCoeff(),
+                                  penalties_.attitude.heading_stddev);
   } else if (est.R_map_scan_imu) {
     const Eigen::Quaterniond prev = mapScanFromImu(*last_imu_);
     R = (*est.R_map_scan_imu * prev.conjugate()).toRotationMatrix() * R;
@@ -99,11 +99,17 @@ Prior::predict(const io::Frame& frame)
 
   // Position: the filter's prediction (F1, F2), then the fix through the gate (F3).
   if (filter_.initialised())
-    filter_.predict(dt);
+    filter_.predict(dt,
+                    frames_ > 0 ? Eigen::Matrix3d(R * last_pose_.linear().transpose())
+                                : Eigen::Matrix3d::Identity(),
+                    headingSigma());
   predicted_ = filter_;
   est.translation_source = filter_.initialised() ? "filter" : "none";
   const Eigen::Vector3d lever = R * extrinsics_.gnss_lever_arm_scan;
-  if (row_.gnss_filter && frame.gnss && usable(*frame.gnss)) {
+  // The first fix places the map frame in every mode; later ones are measurements
+  // where the mode's row uses them, and otherwise (baseline) only move the ICP's start
+  // when inside the gate.
+  if (frame.gnss && usable(*frame.gnss)) {
     io::GnssFix f = *frame.gnss;
     f.covariance *= penalties_.gnss_covariance_scale;
     if (!filter_.initialised()) {
@@ -114,6 +120,17 @@ Prior::predict(const io::Frame& frame)
     } else {
       const Innovation in = filter_.gnssInnovation(f.position_enu, f.covariance, lever);
       est.gnss_mahalanobis_squared = in.mahalanobis_squared;
+      if (!row_.gnss_filter) {
+        if (gate_.inside(in.mahalanobis_squared)) {
+          filter_.updateGnss(f.position_enu, f.covariance, lever); // undone in update()
+          est.translation_source = "gnss-start";
+        }
+        est.T_map_scan.linear() = R;
+        est.T_map_scan.translation() = filter_.position();
+        est.position_covariance = filter_.positionCovariance();
+        est.predicted_position = predicted_.position();
+        return est;
+      }
       const GateDecision d = gate_.test(in);
       if (d == GateDecision::Rejected)
         est.gnss_rejected = true;
@@ -140,6 +157,15 @@ Prior::predict(const io::Frame& frame)
   est.predicted_position
       = predicted_.initialised() ? predicted_.position() : filter_.position();
   return est;
+}
+
+double
+Prior::headingSigma() const
+{
+  // A map built with an IMU heading whose magnetic offset is not known yet is rotated
+  // from the GNSS frame by up to that offset (30 deg as 1 sigma); a true heading or an
+  // estimated one, by its sigma.
+  return heading_.known() ? std::sqrt(heading_.variance()) : 0.5;
 }
 
 void
@@ -201,7 +227,8 @@ Prior::update(const io::Frame& frame,
               const std::optional<Eigen::Matrix3d>& registration)
 {
   if (row_.registration && frames_ > 0)
-    filter_ = predicted_; // the fix's update in predict() was tentative
+    filter_
+        = predicted_; // the fix's update in predict() was tentative (or the start's)
   if (registration && !filter_.updateRegistration(T.translation(), *registration))
     filter_.setPosition(T.translation()); // no usable covariance: take the pose
   if (row_.registration && prior.gnss && frames_ > 0) {

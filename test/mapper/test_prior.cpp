@@ -40,7 +40,8 @@ TEST(Prior, AJumpOfTheFixesIsAcceptedOnTheStatedEvidence)
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Prior;
   ASSERT_EQ(config.gate.evidence, 3);
-  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   std::vector<bool> rejected, reacquired;
   std::vector<double> x;
   for (int k = 0; k < 7; ++k) {
@@ -61,7 +62,8 @@ TEST(Prior, AJumpOfTheFixesIsAcceptedOnTheStatedEvidence)
   EXPECT_NEAR(x[6], 50.0, 0.05);
   config.gate.evidence = 0;
   EXPECT_THROW(
-      mp::Prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics()),
+      mp::Prior(
+          config.prior, config.gate, config.penalties, config.mode, io::Extrinsics()),
       std::invalid_argument);
 }
 
@@ -74,7 +76,8 @@ TEST(Prior, OneOutlierFixIsRejectedAndSingleGradeFixesAreAllUsed)
   for (double sigma : {0.02, 1.5}) {
     mp::MapperConfig config;
     config.mode = mp::MapperMode::Prior;
-    mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+    mp::Prior prior(
+        config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
     std::mt19937 rng(7);
     std::normal_distribution<double> n(0.0, sigma);
     double err2_fix = 0.0, err2_prior = 0.0;
@@ -107,18 +110,22 @@ TEST(Prior, OneOutlierFixIsRejectedAndSingleGradeFixesAreAllUsed)
   }
 }
 
-TEST(Prior, BaselineFollowsTheRegistrationsWhileTheMapDriftsFromTheFixes)
+TEST(Prior, BaselineFollowsTheRegistrationsAndIgnoresTheFixes)
 {
-  // Baseline: the registrations drift 2 cm per metre sideways from RTK fixes 1 m
-  // apart (the map is not tied to ENU). The fixes keep passing the gate (the map's
-  // offset b walks with the distance) and the prediction follows the map.
+  // Baseline (ICP, no penalty: its row uses no fix): the registrations drift 2 cm per
+  // metre sideways from RTK fixes 1 m apart. The prediction follows the registrations,
+  // fixes are neither penalties nor updates, and the gate does not judge them. (With
+  // fixes in its filter a baseline whose map starts rotated by an unknown magnetic
+  // heading offset was pulled off its own map: test_deskew_mapping.)
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Baseline;
-  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   for (int k = 0; k < 150; ++k) {
     const io::Frame f = frameWithFix(0.1 * k, Eigen::Vector3d(k, 0, 0), 0.02);
     const mp::PriorEstimate est = prior.predict(f);
     EXPECT_FALSE(est.gnss_rejected) << "scan " << k;
+    EXPECT_EQ(est.gnss.has_value(), k == 0) << "scan " << k; // the first places the map
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation() = Eigen::Vector3d(k, 0.02 * k, 0);
     if (k > 5) {
@@ -128,14 +135,15 @@ TEST(Prior, BaselineFollowsTheRegistrationsWhileTheMapDriftsFromTheFixes)
         est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration));
     prior.update(f, est, T, kRegistration);
   }
-  EXPECT_NEAR(prior.filter().mapOffset().y(), -0.02 * 149, 0.1);
+  EXPECT_NEAR(prior.filter().mapOffset().norm(), 0.0, 1e-9);
 }
 
 TEST(Prior, RegistrationOutsideTheGateIsRejected)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Penalty;
-  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   mp::PriorEstimate est;
   for (int k = 0; k < 30; ++k) {
     const io::Frame f = frameWithFix(0.1 * k, Eigen::Vector3d(0.5 * k, 0, 0), 0.02);
@@ -167,7 +175,8 @@ TEST(Prior, PreciseFixesAfterADegradedStretchAreUsedAgain)
   // again; the position is not thrown to them.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Penalty;
-  mp::Prior prior(config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
   int rtk_used = 0, rtk_seen = 0;

@@ -24,7 +24,7 @@ struct ModeRow
 inline constexpr ModeRow kModeTable[] = {
     // mode                  reg    gnss   pen    att    offset
     {MapperMode::Prior, false, true, false, false, false},
-    {MapperMode::Baseline, true, true, false, false, true},
+    {MapperMode::Baseline, true, false, false, false, true},
     {MapperMode::PenaltyGnss, true, true, true, false, true},
     {MapperMode::Penalty, true, true, true, true, true},
 };

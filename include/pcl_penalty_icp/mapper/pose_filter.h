@@ -68,8 +68,15 @@ public:
     return initialised_;
   }
 
-  /** \brief F1, F2 over dt seconds (dt <= 0: nothing). */
-  void predict(double dt);
+  /** \brief F1, F2 over dt seconds (dt <= 0: nothing). The velocity is first turned
+   * by R_turn, the attitude change over dt (a ground platform's velocity follows its
+   * heading: constant velocity in the body frame, F1'). A map whose heading is known
+   * to `heading_sigma` (rad) from the GNSS frame's moves b by up to heading_sigma
+   * times the travel, coherently: b's covariance also gains (heading_sigma |travel|)^2
+   * (F2'). */
+  void predict(double dt,
+               const Eigen::Matrix3d& R_turn = Eigen::Matrix3d::Identity(),
+               double heading_sigma = 0.0);
 
   /** \brief F3: how a fix of the antenna at `antenna` (map frame) with covariance R
    * fits, the lever arm `lever_map` = R_map_scan l. */

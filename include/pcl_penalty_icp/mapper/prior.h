@@ -129,6 +129,8 @@ public:
   }
 
 private:
+  /** \brief rad: how far the map's heading may be from the GNSS frame's. */
+  double headingSigma() const;
   Eigen::Quaterniond mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const;
 
   PriorConfig config_;
