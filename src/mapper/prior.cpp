@@ -192,7 +192,11 @@ Prior::acceptsRegistration(const PriorEstimate& prior,
                            const Eigen::Matrix3d& C_position,
                            std::string* why) const
 {
-  const Innovation pos = filter_.registrationInnovation(T.translation(), C_position);
+  // Against the prediction before the fix (in registering modes the fix's update was
+  // tentative): a registration that keeps to the map while the fix disagrees with it
+  // is what b is for, not an outlier.
+  const PoseFilter& reference = row_.registration ? predicted_ : filter_;
+  const Innovation pos = reference.registrationInnovation(T.translation(), C_position);
   const Eigen::AngleAxisd aa(T.linear() * prior.T_map_scan.linear().transpose());
   const Eigen::Vector3d r = aa.angle() * aa.axis();
   const double s2 = prior.rotation_sigma * prior.rotation_sigma;
