@@ -318,11 +318,13 @@ movedMapperConfigKeys()
       {"heading_track_segment", "prior.heading_track_segment"},
       {"heading_correction_gain",
        "",
-       "the heading offset is refined with a Kalman gain (prior.heading_observation_sigma, "
+       "the heading offset is refined with a Kalman gain "
+       "(prior.heading_observation_sigma, "
        "prior.heading_offset_walk)"},
       {"prior_gnss_max_sigma",
        "",
-       "every fix is used through its covariance; outliers are the gate's (gate.sigmas)"},
+       "every fix is used through its covariance; outliers are the gate's "
+       "(gate.sigmas)"},
       {"prior_accel_sigma", "prior.accel_sigma"},
       {"gnss_error_correlation_s",
        "",

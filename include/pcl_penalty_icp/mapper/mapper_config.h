@@ -297,8 +297,8 @@ struct MapperConfig
  * now. */
 struct MovedConfigKey
 {
-  const char* old_key; ///< e.g. "icp_max_iterations"
-  const char* new_key; ///< e.g. "icp.max_iterations"; "" when removed
+  const char* old_key;              ///< e.g. "icp_max_iterations"
+  const char* new_key;              ///< e.g. "icp.max_iterations"; "" when removed
   const char* removed_because = ""; ///< why a removed key has no successor
 };
 
