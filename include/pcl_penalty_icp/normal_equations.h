@@ -20,6 +20,12 @@ namespace pcl_penalty_icp {
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+/** \brief The scaling S = diag(1/L, 1/L, 1/L, 1, 1, 1) that puts the rotation of a
+ * 6x6 information matrix H (NormalEquations' parametrisation) in metres: L^2 =
+ * tr(H_rot) / tr(H_trans) (1 when either trace is not positive). S H S is what
+ * NormalEquations::solve and poseCovariance() threshold. */
+Vector6d rotationInMetresScaling(const Matrix6d& H);
+
 class NormalEquations
 {
 public:

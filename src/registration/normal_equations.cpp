@@ -90,6 +90,22 @@ NormalEquations::merge(const NormalEquations& other)
 }
 
 Vector6d
+rotationInMetresScaling(const Matrix6d& H)
+{
+  // omega' = L omega with L^2 = tr(H_rot) / tr(H_trans), the characteristic lever arm
+  // of the terms. Unlike a per-variable (Jacobi) scaling this keeps a direction with
+  // no information small, so a relative threshold can see it.
+  const double tr_rot = H.topLeftCorner<3, 3>().trace();
+  const double tr_trans = H.bottomRightCorner<3, 3>().trace();
+  double L = 1.0;
+  if (tr_rot > 0.0 && tr_trans > 0.0)
+    L = std::sqrt(tr_rot / tr_trans);
+  Vector6d s;
+  s << Eigen::Vector3d::Constant(1.0 / L), Eigen::Vector3d::Ones();
+  return s;
+}
+
+Vector6d
 NormalEquations::solve(double relative_threshold, int* rank) const
 {
   const Matrix6d H = H_.selfadjointView<Eigen::Lower>();
@@ -98,16 +114,7 @@ NormalEquations::solve(double relative_threshold, int* rank) const
     *rank = 0;
   if (!(H.diagonal().maxCoeff() > 0.0) || !H.allFinite() || !g_.allFinite())
     return x;
-  // Put rotation in metres: omega' = L omega with L^2 = tr(H_rot) / tr(H_trans), the
-  // characteristic lever arm of the terms. Unlike a per-variable (Jacobi) scaling this
-  // keeps a direction with no information small, so the threshold can see it.
-  const double tr_rot = H.topLeftCorner<3, 3>().trace();
-  const double tr_trans = H.bottomRightCorner<3, 3>().trace();
-  double L = 1.0;
-  if (tr_rot > 0.0 && tr_trans > 0.0)
-    L = std::sqrt(tr_rot / tr_trans);
-  Vector6d s;
-  s << Eigen::Vector3d::Constant(1.0 / L), Eigen::Vector3d::Ones();
+  const Vector6d s = rotationInMetresScaling(H);
   const Matrix6d Hs = s.asDiagonal() * H * s.asDiagonal();
   const Vector6d gs = s.asDiagonal() * g_;
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(Hs);

@@ -15,13 +15,7 @@ poseCovariance(const Matrix6d& information, double relative_threshold)
     return kUnconstrainedVariance * Matrix6d::Identity();
   // Rotation in metres, as NormalEquations::solve: H_s = S H S, S = diag(1/L, 1), so
   // H^-1 = S H_s^-1 S.
-  const double tr_rot = H.topLeftCorner<3, 3>().trace();
-  const double tr_trans = H.bottomRightCorner<3, 3>().trace();
-  double L = 1.0;
-  if (tr_rot > 0.0 && tr_trans > 0.0)
-    L = std::sqrt(tr_rot / tr_trans);
-  Vector6d s;
-  s << Eigen::Vector3d::Constant(1.0 / L), Eigen::Vector3d::Ones();
+  const Vector6d s = rotationInMetresScaling(H);
   const Matrix6d Hs = s.asDiagonal() * H * s.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(Hs);
   const double lmax = es.eigenvalues().maxCoeff();
