@@ -72,7 +72,11 @@ Mapper::penaltiesFor(const PriorEstimate& prior) const
 {
   Penalties out;
   const ModeRow& row = modeRow(config_.mode);
-  if (!prior.gnss || !row.gnss_penalty)
+  // While the velocity is unknown (the second scan) the fix cannot be split into the
+  // motion since the first scan and the map's offset (a first fix metres off, or a
+  // platform already driving): the scan is registered on the map alone, from the
+  // filter's start, and its registered antenna then tells the two apart.
+  if (!prior.gnss || !row.gnss_penalty || !prior.velocity_known)
     return out;
   try {
     if (row.attitude_penalty && prior.R_map_scan_imu)
@@ -245,7 +249,13 @@ Mapper::process(const io::Frame& frame)
     const Eigen::Vector3d antenna
         = prior.predicted_position
           + prior.T_map_scan.linear() * extrinsics_.gnss_lever_arm_scan;
-    moveMapFrame(anchor_.estimateWith(fix_enu, prior.gnss->covariance, antenna), prior);
+    // Weighted by the fix's and the prediction's covariance: while the velocity is
+    // unknown (the second scan) the map does not know where to expect the antenna.
+    moveMapFrame(anchor_.estimateWith(fix_enu,
+                                      prior.gnss->covariance
+                                          + prior.predicted_position_covariance,
+                                      antenna),
+                 prior);
     prior_.reapplyFix(prior); // the fix moved with the map frame
   }
   report.translation_source = prior.translation_source;
@@ -278,15 +288,17 @@ Mapper::process(const io::Frame& frame)
 
   // 3. update (the registered antenna replaces the prior's in the map's offset)
   t0 = std::chrono::steady_clock::now();
-  if (anchoring) {
-    if (!report.fallback)
-      anchor_.add(fix_enu, prior.gnss->covariance, T * extrinsics_.gnss_lever_arm_scan);
-    moveMapFrame(anchor_.estimate(offset_before), prior);
-  }
   std::optional<Eigen::Matrix3d> registered;
   if (config_.mode != MapperMode::Prior && map_->size() > 0 && !report.fallback
       && report.icp_iterations > 0)
     registered = C_position_;
+  if (anchoring) {
+    if (!report.fallback)
+      anchor_.add(fix_enu,
+                  prior.gnss->covariance + registered.value_or(Eigen::Matrix3d::Zero()),
+                  T * extrinsics_.gnss_lever_arm_scan);
+    moveMapFrame(anchor_.estimate(offset_before), prior);
+  }
   prior_.update(frame_map, prior, T, registered);
   if (!trajectory_.empty())
     anchor_.travel(

@@ -174,6 +174,13 @@ PoseFilter::forgetVelocity()
   P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
 }
 
+bool
+PoseFilter::velocityKnown() const
+{
+  const double sv = noise_.initial_velocity_sigma;
+  return initialised_ && P_.block<3, 3>(3, 3).diagonal().maxCoeff() < 0.25 * sv * sv;
+}
+
 void
 PoseFilter::setPosition(const Eigen::Vector3d& p)
 {

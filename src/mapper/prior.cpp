@@ -104,6 +104,7 @@ Prior::predict(const io::Frame& frame)
                                 : Eigen::Matrix3d::Identity(),
                     headingSigma());
   predicted_ = filter_;
+  est.velocity_known = predicted_.velocityKnown();
   est.translation_source = filter_.initialised() ? "filter" : "none";
   const Eigen::Vector3d lever = R * extrinsics_.gnss_lever_arm_scan;
   // The first fix places the map frame in every mode; later ones are measurements
@@ -129,6 +130,7 @@ Prior::predict(const io::Frame& frame)
         est.T_map_scan.translation() = filter_.position();
         est.position_covariance = filter_.positionCovariance();
         est.predicted_position = predicted_.position();
+        est.predicted_position_covariance = predicted_.positionCovariance();
         return est;
       }
       const GateDecision d = gate_.test(in);
@@ -156,6 +158,9 @@ Prior::predict(const io::Frame& frame)
   est.position_covariance = filter_.positionCovariance();
   est.predicted_position
       = predicted_.initialised() ? predicted_.position() : filter_.position();
+  est.predicted_position_covariance = predicted_.initialised()
+                                          ? predicted_.positionCovariance()
+                                          : filter_.positionCovariance();
   return est;
 }
 

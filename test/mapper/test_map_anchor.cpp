@@ -73,6 +73,39 @@ TEST(Mapper, PoorFirstFixDoesNotAnchorTheMap)
   EXPECT_GT(first.map_max_x, 20.5f);
 }
 
+TEST(Mapper, StartAtSpeedDoesNotMoveTheMap)
+{
+  // The platform is already driving at 6 m/s when the mapper starts; every fix is RTK
+  // at the truth. The second scan's prediction (the first pose: the velocity is not
+  // known yet) is 3 m behind its fix, with a covariance that says so: that gap is the
+  // unknown velocity, not the map's offset, so the anchor stays at 0 (it used to move
+  // the map by half the gap, 1.5 m, weighing the prediction like a registration).
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::PenaltyGnss;
+  mp::Mapper mapper(config, io::Extrinsics());
+  for (int k = 0; k < 4; ++k) {
+    io::Frame f;
+    io::GnssFix fix;
+    const Eigen::Isometry3d T(Eigen::Translation3d(3.0 * k - 4.5, 0.0, 0.0));
+    f.stamp = fix.stamp = 1.0 + 0.5 * k;
+    f.scan = ppi_test::boxScan(T);
+    fix.status = io::GnssStatus::Fixed;
+    fix.position_enu = T.translation();
+    fix.covariance = 1e-4 * Eigen::Matrix3d::Identity();
+    f.gnss = fix;
+    const auto r = mapper.process(f);
+    EXPECT_FALSE(r.fallback) << "scan " << k << ": " << r.fallback_reason;
+  }
+  EXPECT_LT(mapper.mapOffset().norm(), 0.05);
+  ASSERT_EQ(mapper.trajectory().size(), 4u);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LT((mapper.trajectory()[k].pose.translation()
+               - Eigen::Vector3d(3.0 * k - 4.5, 0.0, 0.0))
+                  .norm(),
+              0.05)
+        << "scan " << k;
+}
+
 TEST(MapAnchor, WeightsByCovarianceAndFreezesAfterTheWindow)
 {
   mp::MapAnchor anchor(10.0);

@@ -447,8 +447,8 @@ TEST(Weighting, PositionCovarianceMatchesMonteCarlo)
     std::vector<int> hits(tgt->size(), 0);
     pcl::Indices nn(1);
     std::vector<float> d2(1);
-    const auto moved = transformed(*src, r.T);  // kept alive: a range-for over
-    for (const auto& p : *moved)                 // *temporary would dangle
+    const auto moved = transformed(*src, r.T); // kept alive: a range-for over
+    for (const auto& p : *moved)               // *temporary would dangle
       if (tree.nearestKSearch(p, 1, nn, d2) == 1 && d2[0] < 0.09f)
         ++hits[nn[0]];
     double n1 = 0.0, n2 = 0.0;

@@ -14,7 +14,9 @@ namespace mapper {
  * young.
  *
  * Each accepted fix is an observation of o: fix (ENU) - antenna position (map frame,
- * from the registered pose), with the fix's covariance C. The estimate is the
+ * from the registered pose), with covariance C = the fix's plus the antenna
+ * position's (the caller sums them: a prediction with an unknown velocity tells
+ * nothing). The estimate is the
  * covariance-weighted mean sum(C^-1)^-1 sum(C^-1 r); the first scan's pose is its
  * first fix, so that fix contributes r = 0 (o = 0 until better fixes arrive). After
  * `window` metres of travel the estimate is frozen: the map has drifted by then and

@@ -206,7 +206,8 @@ struct PriorConfig
   /// is ENU shifted by an offset o (Mapper::mapOffset()); over the first
   /// `map_anchor_distance` metres o is the covariance-weighted mean of fix - antenna
   /// position (predicted before the fix, then registered) over the accepted fixes,
-  /// sum(C^-1)^-1 sum(C^-1 (fix - antenna)), and the trajectory and map outputs move
+  /// sum(C^-1)^-1 sum(C^-1 (fix - antenna)), C the fix's covariance plus the antenna
+  /// position's (the prediction's or the registration's), and the outputs move
   /// with it rigidly; afterwards o is frozen and the fixes act as penalties (and on the
   /// filter's map offset b). So a first fix that is RTK float or single (sigma ~1 m,
   /// metres off) does not place the whole map: the better fixes of the first metres

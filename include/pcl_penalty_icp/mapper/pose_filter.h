@@ -104,6 +104,9 @@ public:
 
   /** \brief The velocity is unknown again (after a jump of the pose). */
   void forgetVelocity();
+  /** \brief False until a second position measurement has brought the velocity's
+   * sigma below half its initial_velocity_sigma (it only grows without one). */
+  bool velocityKnown() const;
 
   Eigen::Vector3d
   position() const

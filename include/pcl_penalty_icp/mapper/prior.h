@@ -29,8 +29,14 @@ struct PriorEstimate
   /// The scan origin predicted before this scan's fix (F1): where the map expects
   /// the scan (the map anchor compares the fix with it).
   Eigen::Vector3d predicted_position = Eigen::Vector3d::Zero();
+  /// m^2: covariance of predicted_position (huge while the velocity is unknown: the
+  /// map then does not know where to expect the scan).
+  Eigen::Matrix3d predicted_position_covariance = Eigen::Matrix3d::Zero();
   /// m^2: covariance of the predicted scan origin (after this scan's fix, if any).
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+  /// The prediction's velocity has been measured. Until then (the second scan) a
+  /// fix's disagreement with the prediction is motion and map offset at once.
+  bool velocity_known = false;
   /// rad: 1-sigma per axis of the predicted attitude.
   double rotation_sigma = 0.0;
   /// The fix to use as a penalty (usable, inside the gate or accepted on evidence).
