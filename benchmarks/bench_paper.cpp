@@ -71,6 +71,9 @@ struct Options
   bool distortion = true;
   bool deskew = true;
   ppi::mapper::MapIndex map_index = ppi::mapper::MapperConfig().map_index.type;
+  /// YAML of MapperConfig keys: the base of every run (mode, deskew, map index and
+  /// skidoo's epsilon are then set as usual), to compare configurations on one dataset.
+  std::string config;
 };
 
 bool
@@ -232,13 +235,15 @@ main(int argc, char** argv)
         opt.deskew = onOff(a, value());
       else if (a == "--map-index")
         opt.map_index = ppi::mapper::parseMapIndex(value());
+      else if (a == "--config")
+        opt.config = value();
       else {
         std::fprintf(stderr,
                      "usage: %s [--presets lake,forest,skidoo] [--modes "
                      "prior,baseline,penalty-gnss,penalty] [--every N] [--max-scans N] "
                      "[--out DIR] [--data DIR] [--no-rmax] [--samples N] [--seed S] "
                      "[--motion-distortion on|off] [--deskew on|off] "
-                     "[--map-index incremental|rebuild]\n",
+                     "[--map-index incremental|rebuild] [--config YAML]\n",
                      argv[0]);
         return 1;
       }
@@ -246,6 +251,16 @@ main(int argc, char** argv)
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "bench_paper: %s\n", e.what());
     return 1;
+  }
+  ppi::mapper::MapperConfig base;
+  if (!opt.config.empty()) {
+    try {
+      base = ppi::mapper::loadMapperConfigYaml(opt.config);
+    } catch (const std::exception& e) {
+      std::fprintf(
+          stderr, "bench_paper: --config %s: %s\n", opt.config.c_str(), e.what());
+      return 1;
+    }
   }
   if (opt.data.empty())
     opt.data = opt.out + "/datasets";
@@ -285,7 +300,7 @@ main(int argc, char** argv)
 
       std::vector<std::pair<std::string, ppi::mapper::MapperConfig>> runs;
       for (const auto& m : opt.modes) {
-        ppi::mapper::MapperConfig c;
+        ppi::mapper::MapperConfig c = base;
         c.mode = ppi::mapper::parseMapperMode(m);
         c.scan.deskew = opt.deskew;
         c.map_index.type = opt.map_index;
@@ -294,7 +309,7 @@ main(int argc, char** argv)
         runs.emplace_back(ppi::mapper::toString(c.mode), c);
       }
       if (opt.no_rmax) {
-        ppi::mapper::MapperConfig c;
+        ppi::mapper::MapperConfig c = base;
         c.map.r_max = 0.0;
         c.scan.deskew = opt.deskew;
         c.map_index.type = opt.map_index;

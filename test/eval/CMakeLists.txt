@@ -11,6 +11,12 @@ if(TARGET bench_paper)
       -DMODES=prior,baseline,penalty-gnss,penalty
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_paper.cmake)
   set_tests_properties(bench_paper_mini PROPERTIES TIMEOUT 600)
+  # A --config that cannot be read is refused by name before anything is simulated.
+  add_test(NAME bench_paper_bad_config
+    COMMAND bench_paper --config ${CMAKE_CURRENT_BINARY_DIR}/no_such_config.yaml
+      --out ${CMAKE_CURRENT_BINARY_DIR}/bench_paper_bad_config)
+  set_tests_properties(bench_paper_bad_config PROPERTIES
+    PASS_REGULAR_EXPRESSION "bench_paper: --config [^\n]*no_such_config.yaml" TIMEOUT 60)
 endif()
 
 # bench_real on a subset of the shared real data (~5 s); not added without the data.
