@@ -122,6 +122,30 @@ TEST(PoseFilter, RegistrationsPinPositionFixesPinTheOffset)
   EXPECT_NEAR(f.velocity().x(), 5.0, 0.05);
 }
 
+TEST(PoseFilter, VelocityIsKnownAfterASecondPosition)
+{
+  // The first pose says nothing of the velocity; nor does a prediction, however long;
+  // a second position does. A jump forgets it again.
+  mp::PoseFilter f;
+  EXPECT_FALSE(f.velocityKnown()); // not initialised
+  f.initialise(Eigen::Vector3d::Zero(), 1e-4 * Eigen::Matrix3d::Identity());
+  EXPECT_FALSE(f.velocityKnown());
+  f.predict(0.5);
+  EXPECT_FALSE(f.velocityKnown());
+  // A fix reads p + b: with b as uncertain as the first fix, it still pins p - p0.
+  f.updateGnss(Eigen::Vector3d(4.5, 0, 0),
+               4e-4 * Eigen::Matrix3d::Identity(),
+               Eigen::Vector3d::Zero());
+  EXPECT_TRUE(f.velocityKnown());
+  EXPECT_NEAR(f.velocity().x(), 9.0, 0.5);
+  f.forgetVelocity();
+  EXPECT_FALSE(f.velocityKnown());
+  f.predict(0.5);
+  f.updateRegistration(Eigen::Vector3d(9.0, 0, 0),
+                       2.5e-3 * Eigen::Matrix3d::Identity());
+  EXPECT_TRUE(f.velocityKnown());
+}
+
 TEST(PoseFilter, MapFrameShiftMovesTheOffsetOnly)
 {
   mp::PoseFilter f;
