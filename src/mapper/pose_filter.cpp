@@ -50,6 +50,8 @@ PoseFilter::initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_first)
   const double sv = noise_.initial_velocity_sigma;
   P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
   initialised_ = true;
+  predicted_since_start_ = false;
+  velocity_measured_ = false;
 }
 
 void
@@ -65,6 +67,7 @@ PoseFilter::predict(double dt, const Eigen::Matrix3d& R_turn, double heading_sig
     P_ = G * P_ * G.transpose();
   }
   // F1: p += v dt.
+  predicted_since_start_ = true;
   const Eigen::Vector3d travel = x_.segment<3>(3) * dt;
   x_.segment<3>(0) += travel;
   Matrix9d F = Matrix9d::Identity();
@@ -112,6 +115,7 @@ PoseFilter::update(const H39& H, const Eigen::Vector3d& z, const Eigen::Matrix3d
   const Eigen::Matrix<double, 9, 3> K
       = Eigen::LLT<Eigen::Matrix3d>(in.S).solve(PHt.transpose()).transpose();
   x_ += K * in.nu;
+  velocity_measured_ = velocity_measured_ || predicted_since_start_;
   const Matrix9d IKH = Matrix9d::Identity() - K * H;
   P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
@@ -172,13 +176,8 @@ PoseFilter::forgetVelocity()
   P_.block<3, 3>(3, 6).setZero();
   const double sv = noise_.initial_velocity_sigma;
   P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
-}
-
-bool
-PoseFilter::velocityKnown() const
-{
-  const double sv = noise_.initial_velocity_sigma;
-  return initialised_ && P_.block<3, 3>(3, 3).diagonal().maxCoeff() < 0.25 * sv * sv;
+  predicted_since_start_ = false;
+  velocity_measured_ = false;
 }
 
 void

@@ -144,6 +144,16 @@ TEST(PoseFilter, VelocityIsKnownAfterASecondPosition)
   f.updateRegistration(Eigen::Vector3d(9.0, 0, 0),
                        2.5e-3 * Eigen::Matrix3d::Identity());
   EXPECT_TRUE(f.velocityKnown());
+  // Whatever the initial velocity sigma (a start known to be at rest: 1 mm/s).
+  mp::PoseFilterNoise at_rest;
+  at_rest.initial_velocity_sigma = 1e-3;
+  mp::PoseFilter g(at_rest);
+  g.initialise(Eigen::Vector3d::Zero(), 1e-4 * Eigen::Matrix3d::Identity());
+  g.updateRegistration(Eigen::Vector3d::Zero(), 2.5e-3 * Eigen::Matrix3d::Identity());
+  EXPECT_FALSE(g.velocityKnown()); // the same instant: no velocity in it
+  g.predict(0.1);
+  g.updateRegistration(Eigen::Vector3d::Zero(), 2.5e-3 * Eigen::Matrix3d::Identity());
+  EXPECT_TRUE(g.velocityKnown());
 }
 
 TEST(PoseFilter, MapFrameShiftMovesTheOffsetOnly)

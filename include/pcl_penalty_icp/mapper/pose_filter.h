@@ -104,9 +104,14 @@ public:
 
   /** \brief The velocity is unknown again (after a jump of the pose). */
   void forgetVelocity();
-  /** \brief False until a second position measurement has brought the velocity's
-   * sigma below half its initial_velocity_sigma (it only grows without one). */
-  bool velocityKnown() const;
+  /** \brief False until a position measurement at a later time than the first pose
+   * (or than forgetVelocity()) has measured the velocity; a prediction alone does not.
+   */
+  bool
+  velocityKnown() const
+  {
+    return velocity_measured_;
+  }
 
   Eigen::Vector3d
   position() const
@@ -148,6 +153,8 @@ private:
   PoseFilterNoise noise_;
   bool has_offset_state_;
   bool initialised_ = false;
+  bool predicted_since_start_ = false; ///< a predict() with dt > 0 since the start
+  bool velocity_measured_ = false;     ///< see velocityKnown()
   Vector9d x_ = Vector9d::Zero();
   Matrix9d P_ = Matrix9d::Zero();
 };
