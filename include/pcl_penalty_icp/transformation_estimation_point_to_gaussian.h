@@ -16,7 +16,6 @@
 #include <pcl/registration/transformation_estimation.h>
 
 #include <cstdint>
-#include <tuple>
 
 namespace pcl_penalty_icp {
 
@@ -305,16 +304,14 @@ protected:
   {
     std::int64_t x, y, z;
     bool
-    operator<(const CellKey& o) const
-    {
-      return std::tie(x, y, z) < std::tie(o.x, o.y, o.z);
-    }
-    bool
     operator==(const CellKey& o) const
     {
       return x == o.x && y == o.y && z == o.z;
     }
   };
+
+  /** \brief The number of distinct cells among cell_keys_[0, n) (a hash set). */
+  std::size_t countDistinct(std::size_t n) const;
 
   /** \brief Builds the normal equations of the weighting in use for the given pairs. */
   NormalEquations accumulate(const PointCloudSource& src,
@@ -353,9 +350,10 @@ protected:
   mutable std::vector<std::size_t> partial_used_;
   mutable std::vector<double> partial_objective_;
   /// Cell keys of the used correspondences (Information with deflation): block b
-  /// writes from b * block on, sorted and unique per block, then merged.
+  /// writes from b * block on; the blocks are then packed and counted (countDistinct).
   mutable std::vector<CellKey> cell_keys_;
   mutable std::vector<std::size_t> partial_cells_;
+  mutable std::vector<std::uint32_t> cell_table_; ///< countDistinct's hash set
 };
 
 #ifndef PCL_PENALTY_ICP_NO_EXTERN_TEMPLATES

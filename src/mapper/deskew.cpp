@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace pcl_penalty_icp {
@@ -245,11 +246,18 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
     throw std::invalid_argument("deskewScan: " + std::to_string(times.size())
                                 + " point times for " + std::to_string(scan.size())
                                 + " points");
+  // Points fired together (one column of a spinning lidar) share a time, and
+  // consecutive points often come from the same column: the pose of the last time
+  // is kept (the same value, computed once).
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  float t_of_T = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < scan.size(); ++i) {
     auto& p = scan[i];
-    const double t = times[i];
-    const Eigen::Vector3d q
-        = sweepPose(motion, t) * Eigen::Vector3d(p.x, p.y, p.z); // D2
+    if (!(times[i] == t_of_T)) {
+      t_of_T = times[i];
+      T = sweepPose(motion, static_cast<double>(t_of_T));
+    }
+    const Eigen::Vector3d q = T * Eigen::Vector3d(p.x, p.y, p.z); // D2
     p.x = static_cast<float>(q.x());
     p.y = static_cast<float>(q.y());
     p.z = static_cast<float>(q.z());

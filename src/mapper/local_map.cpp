@@ -38,8 +38,58 @@ LocalMap::targetKey(const Eigen::Vector3f& p) const
   return voxelKey(voxelCell(p, target_leaf_));
 }
 
+/// Recent target-voxel lookups, direct-mapped: consecutive scan points mostly fall in
+/// the voxels just looked up, whose hash slots and target points are then not read
+/// again (each read is a cache miss on a large map). One per thread; a voxel created
+/// while a cache is in use must be stored into it (insert() does).
+struct LocalMap::VoxelLookups
+{
+  static constexpr std::size_t kSize = 4096;
+  static constexpr std::uint64_t kNoKey = ~std::uint64_t(0); // voxelKey uses 63 bits
+  std::uint64_t key[kSize];
+  std::uint32_t value[kSize];
+  VoxelLookups()
+  {
+    std::fill(key, key + kSize, kNoKey);
+  }
+  static std::size_t
+  slot(std::uint64_t k)
+  {
+    return static_cast<std::size_t>(k ^ (k >> 21) ^ (k >> 42)) & (kSize - 1);
+  }
+  void
+  store(std::uint64_t k, std::uint32_t v)
+  {
+    const std::size_t s = slot(k);
+    key[s] = k;
+    value[s] = v;
+  }
+};
+
+std::uint32_t
+LocalMap::findTarget(std::uint64_t key, VoxelLookups& cache) const
+{
+  const std::size_t s = VoxelLookups::slot(key);
+  if (cache.key[s] == key)
+    return cache.value[s];
+  const std::uint32_t t = target_voxels_.find(
+      key, [this](std::uint32_t r) { return targetKey(xyz_[targets_[r].point()]); });
+  cache.store(key, t);
+  return t;
+}
+
 bool
 LocalMap::hasPointWithin(const Eigen::Vector3f& p, float radius) const
+{
+  VoxelLookups cache;
+  return hasPointWithin(p, radius, 0, cache);
+}
+
+bool
+LocalMap::hasPointWithin(const Eigen::Vector3f& p,
+                         float radius,
+                         std::uint32_t first,
+                         VoxelLookups& cache) const
 {
   // Map points are chained per target voxel: look in every voxel the ball
   // touches (one to eight when radius <= target_leaf / 2).
@@ -47,15 +97,14 @@ LocalMap::hasPointWithin(const Eigen::Vector3f& p, float radius) const
   const Eigen::Vector3i lo = voxelCell(p - r, target_leaf_);
   const Eigen::Vector3i hi = voxelCell(p + r, target_leaf_);
   const float r2 = radius * radius;
-  const auto target_of
-      = [this](std::uint32_t t) { return targetKey(xyz_[targets_[t].point()]); };
   for (int ix = lo.x(); ix <= hi.x(); ++ix)
     for (int iy = lo.y(); iy <= hi.y(); ++iy)
       for (int iz = lo.z(); iz <= hi.z(); ++iz) {
-        const std::uint32_t t = target_voxels_.find(voxelKey(ix, iy, iz), target_of);
+        const std::uint32_t t = findTarget(voxelKey(ix, iy, iz), cache);
         if (t == VoxelHashMap::kNone)
           continue;
-        for (std::uint32_t i = targets_[t].head_; i != kNoPoint; i = next_[i])
+        for (std::uint32_t i = targets_[t].head_; i != kNoPoint && i >= first;
+             i = next_[i])
           if ((xyz_[i] - p).squaredNorm() < r2)
             return true;
       }
@@ -80,27 +129,33 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
   OmpExceptionGuard guard;
   const bool parallel
       = static_cast<std::size_t>(n) >= parallelism_.min_points_for_threads_search;
-#pragma omp parallel for schedule(static) if (parallel)                                \
-    num_threads(parallelism_.ompThreads())
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    guard.run([&] {
-      const Eigen::Vector3f p = points_map[i].getVector3fMap();
-      covered[i] = !p.allFinite() || p.cwiseAbs().maxCoeff() > 5.0e4f
-                   || hasPointWithin(p, eps);
-    });
+#pragma omp parallel if (parallel) num_threads(parallelism_.ompThreads())
+  {
+    VoxelLookups cache;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      guard.run([&] {
+        const Eigen::Vector3f p = points_map[i].getVector3fMap();
+        covered[i] = !p.allFinite() || p.cwiseAbs().maxCoeff() > 5.0e4f
+                     || hasPointWithin(p, eps, 0, cache);
+      });
+  }
   guard.rethrow();
-  // Pass 2, in order: the rest against the map and the points inserted before them.
+  // Pass 2, in order: the rest against the points inserted before them by this call
+  // (pass 1 found no older map point within epsilon of them).
+  const auto first_new = static_cast<std::uint32_t>(xyz_.size());
+  VoxelLookups cache;
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (covered[i])
       continue;
     const Eigen::Vector3f p = points_map[i].getVector3fMap();
-    if (hasPointWithin(p, eps))
+    if (hasPointWithin(p, eps, first_new, cache))
       continue;
     const auto id = static_cast<std::uint32_t>(xyz_.size());
     xyz_.push_back(p);
     ++added;
     const std::uint64_t vkey = targetKey(p);
-    std::uint32_t t = target_voxels_.find(vkey, target_of);
+    std::uint32_t t = findTarget(vkey, cache);
     if (t == VoxelHashMap::kNone) {
       // The first point of its voxel: a new registration point.
       t = static_cast<TargetRef>(targets_.size());
@@ -109,6 +164,7 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
       tp.point_and_final_ = id;
       targets_.push_back(tp);
       target_voxels_.set(vkey, t, target_of);
+      cache.store(vkey, t);
       tiles_.add(t, p);
       new_targets_.push_back(t);
       changes_.add(p);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -51,6 +52,46 @@ bool
 searchable(const Eigen::Vector3f& q)
 {
   return q.allFinite() && q.cwiseAbs().maxCoeff() <= 1.0e6f;
+}
+
+/// Four floats (GCC/Clang vector extension: SSE on x86-64, NEON on ARM).
+typedef float Float4 __attribute__((vector_size(16)));
+typedef std::int32_t Int4 __attribute__((vector_size(16)));
+
+Float4
+load4(const float* p)
+{
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+Float4
+splat(float a)
+{
+  return Float4{a, a, a, a};
+}
+
+/// Squared distances of four lanes to q, in the order of the scalar sum
+/// ((dx dx + dy dy) + dz dz), so each lane equals its scalar distance bit for bit.
+Float4
+sqrDistances4(const float* x,
+              const float* y,
+              const float* z,
+              const Float4& qx,
+              const Float4& qy,
+              const Float4& qz)
+{
+  const Float4 dx = load4(x) - qx, dy = load4(y) - qy, dz = load4(z) - qz;
+  return dx * dx + dy * dy + dz * dz;
+}
+
+/// True when some lane of d is <= bound.
+bool
+anyAtMost(const Float4& d, float bound)
+{
+  const Int4 m = d <= splat(bound);
+  return (m[0] | m[1] | m[2] | m[3]) != 0;
 }
 
 Eigen::Vector3i
@@ -167,11 +208,25 @@ TargetGrid::insert(std::uint32_t index, const Eigen::Vector3f& p)
       cells_[v].coord = c;
     } else {
       v = static_cast<std::uint32_t>(cells_.size());
-      cells_.push_back(Cell{c, {}});
+      cells_.push_back(Cell{c, 0, {}});
     }
     addCell(key, v);
   }
-  cells_[v].entries.push_back(Entry{p.x(), p.y(), p.z(), index});
+  Cell& cell = cells_[v];
+  const std::uint32_t lane = cell.count % 4;
+  if (lane == 0) {
+    const float inf = std::numeric_limits<float>::infinity();
+    cell.blocks.push_back(Block{{inf, inf, inf, inf},
+                                {inf, inf, inf, inf},
+                                {inf, inf, inf, inf},
+                                {kNoIndex, kNoIndex, kNoIndex, kNoIndex}});
+  }
+  Block& b = cell.blocks.back();
+  b.x[lane] = p.x();
+  b.y[lane] = p.y();
+  b.z[lane] = p.z();
+  b.index[lane] = index;
+  ++cell.count;
   ++size_;
 }
 
@@ -182,16 +237,35 @@ TargetGrid::erase(std::uint32_t index, const Eigen::Vector3f& p)
   const std::uint32_t v = findCell(key);
   if (v == VoxelHashMap::kNone)
     return false;
-  auto& entries = cells_[v].entries;
-  // Erase keeps the order of the others (answers tie-break on it).
-  const auto it = std::find_if(
-      entries.begin(), entries.end(), [&](const Entry& e) { return e.index == index; });
-  if (it == entries.end())
+  Cell& cell = cells_[v];
+  std::uint32_t at = 0;
+  while (at < cell.count && cell.blocks[at / 4].index[at % 4] != index)
+    ++at;
+  if (at == cell.count)
     return false;
-  entries.erase(it);
+  // Erase keeps the order of the others (answers tie-break on it): each later entry
+  // moves one lane back, and the last lane becomes padding.
+  for (std::uint32_t i = at; i + 1 < cell.count; ++i) {
+    Block& to = cell.blocks[i / 4];
+    const Block& from = cell.blocks[(i + 1) / 4];
+    const std::uint32_t a = i % 4, f = (i + 1) % 4;
+    to.x[a] = from.x[f];
+    to.y[a] = from.y[f];
+    to.z[a] = from.z[f];
+    to.index[a] = from.index[f];
+  }
+  --cell.count;
   --size_;
-  if (entries.empty()) {
-    std::vector<Entry>().swap(entries); // an emptied cell holds no memory
+  const std::uint32_t last = cell.count % 4;
+  if (last == 0) {
+    cell.blocks.pop_back();
+  } else {
+    Block& b = cell.blocks.back();
+    b.x[last] = b.y[last] = b.z[last] = std::numeric_limits<float>::infinity();
+    b.index[last] = kNoIndex;
+  }
+  if (cell.count == 0) {
+    std::vector<Block>().swap(cell.blocks); // an emptied cell holds no memory
     eraseCell(key);
     free_cells_.push_back(v);
   }
@@ -204,7 +278,7 @@ TargetGrid::memoryBytes() const
   std::size_t b = slots_.capacity() * sizeof(Slot) + cells_.capacity() * sizeof(Cell)
                   + free_cells_.capacity() * sizeof(std::uint32_t);
   for (const Cell& c : cells_)
-    b += c.entries.capacity() * sizeof(Entry);
+    b += c.blocks.capacity() * sizeof(Block);
   return b;
 }
 
@@ -260,12 +334,15 @@ TargetGrid::knn(const Eigen::Vector3f& q,
   if (k <= 0 || !searchable(q) || size_ == 0)
     return;
   KBest best{k, reach * reach, indices, sqr_distances};
+  const Float4 qx = splat(q.x()), qy = splat(q.y()), qz = splat(q.z());
   const auto scan = [&](const Cell& cell) {
-    for (const Entry& e : cell.entries) {
-      const float dx = e.x - q.x(), dy = e.y - q.y(), dz = e.z - q.z();
-      const float d = dx * dx + dy * dy + dz * dz;
-      if (d <= best.limit && !(in_ball && outsideBall(e)))
-        best.offer(e.index, d);
+    for (const Block& b : cell.blocks) {
+      const Float4 d = sqrDistances4(b.x, b.y, b.z, qx, qy, qz);
+      if (!anyAtMost(d, best.worst()))
+        continue; // no lane would be offered (padding lanes are +inf)
+      for (int l = 0; l < 4; ++l)
+        if (d[l] <= best.limit && !(in_ball && outsideBall(b, l)))
+          best.offer(b.index[l], d[l]);
     }
   };
   visitNear(
@@ -282,13 +359,17 @@ TargetGrid::nearest(const Eigen::Vector3f& q,
   // < keeps the first filed of equally near points, as KBest does.
   float best = reach * reach;
   std::uint32_t best_index = kNoIndex;
+  const Float4 qx = splat(q.x()), qy = splat(q.y()), qz = splat(q.z());
   const auto scan = [&](const Cell& cell) {
-    for (const Entry& e : cell.entries) {
-      const float dx = e.x - q.x(), dy = e.y - q.y(), dz = e.z - q.z();
-      const float d = dx * dx + dy * dy + dz * dz;
-      const bool closer = d < best || (d == best && best_index == kNoIndex);
-      best = closer ? d : best;
-      best_index = closer ? e.index : best_index;
+    for (const Block& b : cell.blocks) {
+      const Float4 d = sqrDistances4(b.x, b.y, b.z, qx, qy, qz);
+      if (!anyAtMost(d, best))
+        continue;
+      for (int l = 0; l < 4; ++l) {
+        const bool closer = d[l] < best || (d[l] == best && best_index == kNoIndex);
+        best = closer ? d[l] : best;
+        best_index = closer ? b.index[l] : best_index;
+      }
     }
   };
   visitNear(
@@ -353,10 +434,12 @@ TargetGrid::radiusSearch(const pcl::PointXYZ& point,
     for (int iy = lo.y(); iy <= hi.y(); ++iy)
       for (int iz = lo.z(); iz <= hi.z(); ++iz)
         if (const Cell* c = cellAt(Eigen::Vector3i(ix, iy, iz)))
-          for (const Entry& e : c->entries) {
-            const float d = (Eigen::Vector3f(e.x, e.y, e.z) - q).squaredNorm();
-            if (d <= sqr_radius && !outsideBall(e))
-              found.emplace_back(d, e.index);
+          for (std::uint32_t i = 0; i < c->count; ++i) {
+            const Block& b = c->blocks[i / 4];
+            const int l = static_cast<int>(i % 4);
+            const float d = (Eigen::Vector3f(b.x[l], b.y[l], b.z[l]) - q).squaredNorm();
+            if (d <= sqr_radius && !outsideBall(b, l))
+              found.emplace_back(d, b.index[l]);
           }
   if (sorted || (max_nn > 0 && found.size() > max_nn))
     std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {

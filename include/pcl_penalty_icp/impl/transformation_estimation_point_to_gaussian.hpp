@@ -37,6 +37,41 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
+std::size_t
+TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
+    countDistinct(std::size_t n) const
+{
+  if (n == 0)
+    return 0;
+  std::size_t size = 16;
+  while (size < 2 * n)
+    size *= 2;
+  const std::size_t mask = size - 1;
+  cell_table_.assign(size, 0); // entry: index into cell_keys_ + 1; 0: empty
+  const auto home = [mask](const CellKey& c) {
+    std::uint64_t h = static_cast<std::uint64_t>(c.x) * 0x9e3779b97f4a7c15ULL;
+    h ^= static_cast<std::uint64_t>(c.y) * 0xc2b2ae3d27d4eb4fULL;
+    h ^= static_cast<std::uint64_t>(c.z) * 0x165667b19e3779f9ULL;
+    h ^= h >> 29;
+    return static_cast<std::size_t>(h) & mask;
+  };
+  std::size_t distinct = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const CellKey& c = cell_keys_[i];
+    for (std::size_t j = home(c);; j = (j + 1) & mask) {
+      if (cell_table_[j] == 0) {
+        cell_table_[j] = static_cast<std::uint32_t>(i + 1);
+        ++distinct;
+        break;
+      }
+      if (cell_keys_[cell_table_[j] - 1] == c)
+        break;
+    }
+  }
+  return distinct;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
 NormalEquations
 TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accumulate(
     const PointCloudSource& src,
@@ -188,11 +223,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         }
         ++local_used;
       }
-      if (deflate) {
-        const auto first = cell_keys_.begin() + b * block;
-        std::sort(first, first + local_used);
-        partial_cells_[b] = std::unique(first, first + local_used) - first;
-      }
+      if (deflate)
+        partial_cells_[b] = local_used;
     });
   }
   guard.rethrow();
@@ -207,15 +239,14 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
 
   std::size_t effective = used;
   if (deflate) {
-    // Each block's distinct cells, moved to the front in block order, then the cells
-    // distinct over all blocks (a cell can span blocks).
+    // The used cells moved to the front in block order, then counted once each in a
+    // hash set (the count does not depend on the order: deterministic).
     auto out = cell_keys_.begin();
     for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
       const auto first = cell_keys_.begin() + b * block;
       out = std::copy(first, first + partial_cells_[b], out);
     }
-    std::sort(cell_keys_.begin(), out);
-    effective = std::unique(cell_keys_.begin(), out) - cell_keys_.begin();
+    effective = countDistinct(static_cast<std::size_t>(out - cell_keys_.begin()));
   }
   if (information) {
     // (N_eff / M) sum over points (no 1/M: each correspondence weighs with its own

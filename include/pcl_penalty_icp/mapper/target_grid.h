@@ -21,7 +21,8 @@ namespace pcl_penalty_icp {
 namespace mapper {
 
 /** \brief Points of a cloud (by index) filed in cubic cells of edge `cell_size`, each
- * cell a contiguous array of (x, y, z, index) so that a query reads a few cache lines.
+ * cell a contiguous array of blocks of four (x, y, z, index) columns, so that a query
+ * reads a few cache lines and computes four squared distances per instruction.
  *
  * Searches are exact within `reach` of the query: every point closer than reach is
  * considered; points farther are never reported (npos / +inf). The k nearest are found
@@ -105,15 +106,18 @@ public:
                    std::vector<float>& sqr_distances) const override;
 
 private:
-  struct Entry
+  /// Four entries per 64-byte line, as columns, so that a query computes four
+  /// distances at once; the lanes past a cell's count hold +inf coordinates.
+  struct alignas(16) Block
   {
-    float x, y, z;
-    std::uint32_t index;
+    float x[4], y[4], z[4];
+    std::uint32_t index[4];
   };
   struct Cell
   {
     Eigen::Vector3i coord;
-    std::vector<Entry> entries;
+    std::uint32_t count = 0; ///< entries, in filing order (lane i % 4 of block i / 4)
+    std::vector<Block> blocks;
   };
   const Cell* cellAt(const Eigen::Vector3i& c) const;
   static constexpr std::uint32_t kNoIndex = 0xffffffffu;
@@ -136,10 +140,11 @@ private:
            std::size_t* indices,
            float* sqr_distances) const;
   bool
-  outsideBall(const Entry& e) const
+  outsideBall(const Block& b, int lane) const
   {
     return ball_sqr_radius_ >= 0.f
-           && (Eigen::Vector3f(e.x, e.y, e.z) - ball_centre_).squaredNorm()
+           && (Eigen::Vector3f(b.x[lane], b.y[lane], b.z[lane]) - ball_centre_)
+                      .squaredNorm()
                   > ball_sqr_radius_;
   }
 
