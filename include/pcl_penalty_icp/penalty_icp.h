@@ -32,6 +32,7 @@ struct IterationRecord
   double objective = 0.0;        ///< EstimateDiagnostics::objective before the step
   double step_translation = 0.0; ///< m, of the increment
   double step_rotation = 0.0;    ///< rad, of the increment
+  double step_motion = 0.0;      ///< m, RMS displacement of the source points by it
   int rank = 0;                  ///< constrained directions of the step
 };
 
@@ -244,6 +245,24 @@ public:
   {
     return stop_when_objective_rises_;
   }
+  /** \brief A convergence rule on what a step does to the scan, not on its matrix
+   * (default 0: off, PCL's criteria alone). The loop ends, converged, after a step
+   * whose RMS displacement of the finite source points (IterationRecord::step_motion)
+   * is at most `m` metres and whose rotation is within setTransformationRotationEpsilon
+   * (when set). PCL's translation criterion measures the increment's translation about
+   * the frame's origin, which a rotation far from the origin inflates: in a map frame
+   * the same scan then iterates longer the farther it is from the origin, and near it
+   * stops while the points still move by the rotation times the scan's extent. */
+  void
+  setStepMotionEpsilon(double m)
+  {
+    step_motion_epsilon_ = m;
+  }
+  double
+  getStepMotionEpsilon() const
+  {
+    return step_motion_epsilon_;
+  }
   /** \brief Targets with fewer points fail align() (hasConverged() == false). */
   void
   setMinTargetPoints(std::size_t n)
@@ -348,6 +367,10 @@ protected:
   /** \brief True when the caller handed over the target search method
    * (setSearchMethodTarget with force_no_recompute) and it is built on the target. */
   bool usesCallerTree() const;
+  /** \brief RMS of |increment p - p| over cloud[indices] (|t| when empty). */
+  static double stepMotion(const PointCloudSource& cloud,
+                           const pcl::Indices& indices,
+                           const Eigen::Matrix4d& increment);
   /** \brief The one search of the target behind the Gaussians and the correspondences:
    * the caller's (setTargetSearch) while it is built on the target; else the caller's
    * search method (usesCallerTree()), one query at a time; else a BatchKdTree of the
@@ -389,6 +412,7 @@ protected:
   pcl::shared_ptr<const std::vector<float>> source_weights_;
   std::size_t min_target_points_ = 10;
   bool stop_when_objective_rises_ = false;
+  double step_motion_epsilon_ = 0.0;
   Matrix6d final_hessian_ = Matrix6d::Zero();
   Eigen::Vector3d final_hessian_centre_ = Eigen::Vector3d::Zero();
   std::vector<IterationRecord> trace_;

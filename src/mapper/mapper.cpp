@@ -53,7 +53,11 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
   const IcpConfig& icp = config_.icp;
   icp_->setMaximumIterations(icp.max_iterations);
   icp_->setMaxCorrespondenceDistance(icp.max_correspondence_distance);
-  icp_->setTransformationEpsilon(icp.translation_epsilon * icp.translation_epsilon);
+  // Convergence on what the step does to the scan's points (RMS displacement), not on
+  // the increment's translation about the map's origin, which grows with the distance
+  // from it: PCL's translation criterion is off (0).
+  icp_->setStepMotionEpsilon(icp.translation_epsilon);
+  icp_->setTransformationEpsilon(0.0);
   icp_->setTransformationRotationEpsilon(std::cos(icp.rotation_epsilon));
   icp_->setEuclideanFitnessEpsilon(-1.0);
   icp_->setCostMode(icp.cost_mode);
@@ -200,7 +204,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
     return fail("registration " + why);
   // Not converged within the iteration budget is accepted when the last step is small.
   if (!icp_->hasConverged() && !trace.empty()
-      && (trace.back().step_translation > 10.0 * config_.icp.translation_epsilon
+      && (trace.back().step_motion > 10.0 * config_.icp.translation_epsilon
           || trace.back().step_rotation > 10.0 * config_.icp.rotation_epsilon))
     return fail("ICP did not converge");
   T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();

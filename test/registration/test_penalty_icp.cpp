@@ -135,6 +135,71 @@ TEST(PenaltyIcp, DropInForPclIcpWithRejectorsAndCriteria)
   EXPECT_EQ(ours.getTrace().size(), 2u);
 }
 
+// The step-motion rule measures what a step does to the points, so one alignment
+// converges after the same iterations wherever the frame's origin is; PCL's criterion
+// on the increment's translation (about the origin) iterates longer far from it.
+TEST(PenaltyIcp, StepMotionRuleDoesNotDependOnTheFrameOrigin)
+{
+  using P = pcl::PointXYZ;
+  const Eigen::Matrix4f far = makeTransform(0, 0, 0, {400.0, -300.0, 20.0});
+  const auto moved = [](const pcl::PointCloud<P>::Ptr& c, const Eigen::Matrix4f& T) {
+    auto out = pcl::make_shared<pcl::PointCloud<P>>();
+    pcl::transformPointCloud(*c, *out, T);
+    return out;
+  };
+  const auto tgt = ppi_test::makeScene<P>(0.01, 1);
+  const auto src = offsetScene();
+  struct Run
+  {
+    std::size_t iterations;
+    double error;
+    bool converged;
+    double last_motion;
+  };
+  const auto run = [&](const Eigen::Matrix4f& origin, bool motion_rule) {
+    PenaltyIterativeClosestPoint<P, P> icp;
+    configure<P>(icp);
+    icp.setEuclideanFitnessEpsilon(-1);
+    icp.setTransformationRotationEpsilon(std::cos(1e-3));
+    if (motion_rule) {
+      icp.setStepMotionEpsilon(1e-4);
+      icp.setTransformationEpsilon(0.0);
+    } else {
+      icp.setTransformationEpsilon(1e-8); // 0.1 mm of translation about the origin
+    }
+    icp.setInputSource(moved(src, origin));
+    icp.setInputTarget(moved(tgt, origin));
+    pcl::PointCloud<P> out;
+    icp.align(out);
+    // The alignment in the near frame: origin^-1 T origin.
+    const Eigen::Matrix4f T = origin.inverse() * icp.getFinalTransformation() * origin;
+    const Eigen::Matrix4f T_true = makeTransform(0, 0, 0.05, {0.2, 0.1, 0}).inverse();
+    return Run{icp.getTrace().size(),
+               poseError(T, T_true).first,
+               icp.hasConverged(),
+               icp.getTrace().back().step_motion};
+  };
+  const Run near_motion = run(Eigen::Matrix4f::Identity(), true);
+  const Run far_motion = run(far, true);
+  ASSERT_TRUE(near_motion.converged);
+  ASSERT_TRUE(far_motion.converged);
+  EXPECT_LE(near_motion.last_motion, 1e-4);
+  EXPECT_LE(far_motion.last_motion, 1e-4);
+  EXPECT_NEAR(static_cast<double>(far_motion.iterations),
+              static_cast<double>(near_motion.iterations),
+              1.0);
+  EXPECT_LT(near_motion.error, 0.02);
+  EXPECT_LT(far_motion.error, 0.02);
+  const Run near_pcl = run(Eigen::Matrix4f::Identity(), false);
+  const Run far_pcl = run(far, false);
+  EXPECT_GT(far_pcl.iterations, near_pcl.iterations);
+  std::printf("iterations near/far: motion rule %zu/%zu, PCL's %zu/%zu\n",
+              near_motion.iterations,
+              far_motion.iterations,
+              near_pcl.iterations,
+              far_pcl.iterations);
+}
+
 TEST(PenaltyIcp, TraceHessianAndGaussiansOncePerTarget)
 {
   using P = pcl::PointXYZ;

@@ -382,6 +382,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     rec.step_translation = inc.topRightCorner<3, 1>().norm();
     rec.step_rotation
         = Eigen::AngleAxisd(Eigen::Matrix3d(inc.topLeftCorner<3, 3>())).angle();
+    rec.step_motion = stepMotion(*input_transformed, *finite, inc);
     trace_.push_back(rec);
 
     // 4b. the stop rule of the class comment: the last step did not lower the objective
@@ -414,7 +415,15 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
       this->update_visualizer_(*input_transformed, src_good, *target_, tgt_good);
     }
 
-    // 6. convergence
+    // 6. convergence: the step's effect on the points (setStepMotionEpsilon), then
+    // PCL's criteria
+    if (step_motion_epsilon_ > 0.0 && rec.step_motion <= step_motion_epsilon_
+        && !(transformation_rotation_epsilon_ > 0.0
+             && std::cos(rec.step_rotation) < transformation_rotation_epsilon_)) {
+      convergence_criteria_->setConvergenceState(CC::CONVERGENCE_CRITERIA_TRANSFORM);
+      converged_ = true;
+      break;
+    }
     converged_ = static_cast<bool>(*convergence_criteria_);
   } while (convergence_criteria_->getConvergenceState()
            == CC::CONVERGENCE_CRITERIA_NOT_CONVERGED);
@@ -473,6 +482,26 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::getFitnessScore(
     }
   return used > 0 ? sum / static_cast<double>(used)
                   : std::numeric_limits<double>::max();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+double
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::stepMotion(
+    const PointCloudSource& cloud,
+    const pcl::Indices& indices,
+    const Eigen::Matrix4d& increment)
+{
+  // sum |(R - I) p + t|^2 over the points, in double
+  const Eigen::Matrix3d A
+      = increment.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d t = increment.topRightCorner<3, 1>();
+  double sum = 0.0;
+  for (const pcl::index_t i : indices) {
+    const auto& p = cloud[i];
+    sum += (A * Eigen::Vector3d(p.x, p.y, p.z) + t).squaredNorm();
+  }
+  return indices.empty() ? t.norm()
+                         : std::sqrt(sum / static_cast<double>(indices.size()));
 }
 
 } // namespace pcl_penalty_icp

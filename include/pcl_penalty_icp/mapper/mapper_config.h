@@ -105,9 +105,10 @@ struct MapIndexConfig
   /// is computed when it is inserted; rebuild_distance and rebuild_max_scans then only
   /// set how often the scale s is re-measured. It removes the rebuild spikes (mini,
   /// one scan in 4: p99 94 instead of 226 ms per scan, same median) but on the real
-  /// nuScenes keyframes its maps are 1-3% less crisp and baseline ATE is up to 8%
-  /// worse (bench_real, README), so the default stays Rebuild until that is
-  /// understood.
+  /// nuScenes keyframes its maps are now as good (bench_real: every ATE within 4 mm)
+  /// but in baseline mode on the simulator it drifts far more (mini: RPE/10 m 0.63 vs
+  /// 0.05 m; forest loses track), so the default stays Rebuild until that is
+  /// understood (README).
   MapIndex type = MapIndex::Rebuild;
   /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
   /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
@@ -143,8 +144,10 @@ struct IcpConfig
 {
   int max_iterations = 20;
   double max_correspondence_distance = 1.0; ///< m
-  double translation_epsilon = 1e-3;        ///< m: convergence on the step
-  double rotation_epsilon = 5e-4;           ///< rad: convergence on the step
+  /// m: converged after a step that moves the scan's points by at most this (RMS)
+  /// and rotates by at most rotation_epsilon (setStepMotionEpsilon)
+  double translation_epsilon = 1e-3;
+  double rotation_epsilon = 5e-4; ///< rad: see translation_epsilon
   /// PenaltyIterativeClosestPoint::setStopWhenObjectiveRises. Off in the mapper: the
   /// objective is summed over the matches found, so when a scan is still moving onto
   /// the map (new points come within the correspondence distance) it rises although
