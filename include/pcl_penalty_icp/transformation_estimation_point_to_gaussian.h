@@ -310,8 +310,9 @@ protected:
     }
   };
 
-  /** \brief The number of distinct cells among cell_keys_[0, n) (a hash set). */
-  std::size_t countDistinct(std::size_t n) const;
+  /** \brief The number of distinct cells among the used keys of every block
+   * (cell_keys_[b * block, b * block + partial_used_[b])), in a hash set. */
+  std::size_t countDistinct(std::size_t block) const;
 
   /** \brief Builds the normal equations of the weighting in use for the given pairs. */
   NormalEquations accumulate(const PointCloudSource& src,
@@ -350,9 +351,8 @@ protected:
   mutable std::vector<std::size_t> partial_used_;
   mutable std::vector<double> partial_objective_;
   /// Cell keys of the used correspondences (Information with deflation): block b
-  /// writes from b * block on; the blocks are then packed and counted (countDistinct).
+  /// writes partial_used_[b] keys from b * block on (countDistinct counts them).
   mutable std::vector<CellKey> cell_keys_;
-  mutable std::vector<std::size_t> partial_cells_;
   mutable std::vector<std::uint32_t> cell_table_; ///< countDistinct's hash set
 };
 

@@ -66,30 +66,37 @@ struct LocalMap::VoxelLookups
   }
 };
 
-std::uint32_t
-LocalMap::findTarget(std::uint64_t key, VoxelLookups& cache) const
+std::uint64_t
+LocalMap::keyOfTarget(std::uint32_t t) const
 {
+  return targetKey(xyz_[targets_[t].point()]);
+}
+
+std::uint32_t
+LocalMap::findTarget(std::uint64_t key, VoxelLookups* cache) const
+{
+  const auto key_of = [this](std::uint32_t t) { return keyOfTarget(t); };
+  if (!cache)
+    return target_voxels_.find(key, key_of);
   const std::size_t s = VoxelLookups::slot(key);
-  if (cache.key[s] == key)
-    return cache.value[s];
-  const std::uint32_t t = target_voxels_.find(
-      key, [this](std::uint32_t r) { return targetKey(xyz_[targets_[r].point()]); });
-  cache.store(key, t);
+  if (cache->key[s] == key)
+    return cache->value[s];
+  const std::uint32_t t = target_voxels_.find(key, key_of);
+  cache->store(key, t);
   return t;
 }
 
 bool
 LocalMap::hasPointWithin(const Eigen::Vector3f& p, float radius) const
 {
-  VoxelLookups cache;
-  return hasPointWithin(p, radius, 0, cache);
+  return hasPointWithin(p, radius, 0, nullptr);
 }
 
 bool
 LocalMap::hasPointWithin(const Eigen::Vector3f& p,
                          float radius,
                          std::uint32_t first,
-                         VoxelLookups& cache) const
+                         VoxelLookups* cache) const
 {
   // Map points are chained per target voxel: look in every voxel the ball
   // touches (one to eight when radius <= target_leaf / 2).
@@ -117,8 +124,7 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
   detail::reserveGently(xyz_, points_map.size());
   detail::reserveGently(next_, points_map.size());
   const float eps = static_cast<float>(epsilon_);
-  const auto target_of
-      = [this](std::uint32_t t) { return targetKey(xyz_[targets_[t].point()]); };
+  const auto key_of = [this](std::uint32_t t) { return keyOfTarget(t); };
   std::size_t added = 0;
   new_targets_.clear();
   // Pass 1, in parallel: the points already covered by the map as it was (most of
@@ -137,7 +143,7 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
       guard.run([&] {
         const Eigen::Vector3f p = points_map[i].getVector3fMap();
         covered[i] = !p.allFinite() || p.cwiseAbs().maxCoeff() > 5.0e4f
-                     || hasPointWithin(p, eps, 0, cache);
+                     || hasPointWithin(p, eps, 0, &cache);
       });
   }
   guard.rethrow();
@@ -149,13 +155,13 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
     if (covered[i])
       continue;
     const Eigen::Vector3f p = points_map[i].getVector3fMap();
-    if (hasPointWithin(p, eps, first_new, cache))
+    if (hasPointWithin(p, eps, first_new, &cache))
       continue;
     const auto id = static_cast<std::uint32_t>(xyz_.size());
     xyz_.push_back(p);
     ++added;
     const std::uint64_t vkey = targetKey(p);
-    std::uint32_t t = findTarget(vkey, cache);
+    std::uint32_t t = findTarget(vkey, &cache);
     if (t == VoxelHashMap::kNone) {
       // The first point of its voxel: a new registration point.
       t = static_cast<TargetRef>(targets_.size());
@@ -163,7 +169,7 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
       TargetPoint tp;
       tp.point_and_final_ = id;
       targets_.push_back(tp);
-      target_voxels_.set(vkey, t, target_of);
+      target_voxels_.set(vkey, t, key_of);
       cache.store(vkey, t);
       tiles_.add(t, p);
       new_targets_.push_back(t);

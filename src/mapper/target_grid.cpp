@@ -213,19 +213,13 @@ TargetGrid::insert(std::uint32_t index, const Eigen::Vector3f& p)
     addCell(key, v);
   }
   Cell& cell = cells_[v];
-  const std::uint32_t lane = cell.count % 4;
+  const int lane = static_cast<int>(cell.count % 4);
   if (lane == 0) {
-    const float inf = std::numeric_limits<float>::infinity();
-    cell.blocks.push_back(Block{{inf, inf, inf, inf},
-                                {inf, inf, inf, inf},
-                                {inf, inf, inf, inf},
-                                {kNoIndex, kNoIndex, kNoIndex, kNoIndex}});
+    cell.blocks.emplace_back();
+    for (int l = 0; l < 4; ++l)
+      cell.blocks.back().clear(l);
   }
-  Block& b = cell.blocks.back();
-  b.x[lane] = p.x();
-  b.y[lane] = p.y();
-  b.z[lane] = p.z();
-  b.index[lane] = index;
+  cell.blocks.back().set(lane, p.x(), p.y(), p.z(), index);
   ++cell.count;
   ++size_;
 }
@@ -246,24 +240,18 @@ TargetGrid::erase(std::uint32_t index, const Eigen::Vector3f& p)
   // Erase keeps the order of the others (answers tie-break on it): each later entry
   // moves one lane back, and the last lane becomes padding.
   for (std::uint32_t i = at; i + 1 < cell.count; ++i) {
-    Block& to = cell.blocks[i / 4];
     const Block& from = cell.blocks[(i + 1) / 4];
-    const std::uint32_t a = i % 4, f = (i + 1) % 4;
-    to.x[a] = from.x[f];
-    to.y[a] = from.y[f];
-    to.z[a] = from.z[f];
-    to.index[a] = from.index[f];
+    const int f = static_cast<int>((i + 1) % 4);
+    cell.blocks[i / 4].set(
+        static_cast<int>(i % 4), from.x[f], from.y[f], from.z[f], from.index[f]);
   }
   --cell.count;
   --size_;
-  const std::uint32_t last = cell.count % 4;
-  if (last == 0) {
+  const int last = static_cast<int>(cell.count % 4);
+  if (last == 0)
     cell.blocks.pop_back();
-  } else {
-    Block& b = cell.blocks.back();
-    b.x[last] = b.y[last] = b.z[last] = std::numeric_limits<float>::infinity();
-    b.index[last] = kNoIndex;
-  }
+  else
+    cell.blocks.back().clear(last);
   if (cell.count == 0) {
     std::vector<Block>().swap(cell.blocks); // an emptied cell holds no memory
     eraseCell(key);

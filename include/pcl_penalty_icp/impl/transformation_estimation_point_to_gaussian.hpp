@@ -39,8 +39,11 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
 template <typename PointSource, typename PointTarget, typename Scalar>
 std::size_t
 TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
-    countDistinct(std::size_t n) const
+    countDistinct(std::size_t block) const
 {
+  std::size_t n = 0;
+  for (const std::size_t used : partial_used_)
+    n += used;
   if (n == 0)
     return 0;
   std::size_t size = 16;
@@ -56,18 +59,19 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::
     return static_cast<std::size_t>(h) & mask;
   };
   std::size_t distinct = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const CellKey& c = cell_keys_[i];
-    for (std::size_t j = home(c);; j = (j + 1) & mask) {
-      if (cell_table_[j] == 0) {
-        cell_table_[j] = static_cast<std::uint32_t>(i + 1);
-        ++distinct;
-        break;
+  for (std::size_t b = 0; b < partial_used_.size(); ++b)
+    for (std::size_t i = b * block; i < b * block + partial_used_[b]; ++i) {
+      const CellKey& c = cell_keys_[i];
+      for (std::size_t j = home(c);; j = (j + 1) & mask) {
+        if (cell_table_[j] == 0) {
+          cell_table_[j] = static_cast<std::uint32_t>(i + 1);
+          ++distinct;
+          break;
+        }
+        if (cell_keys_[cell_table_[j] - 1] == c)
+          break;
       }
-      if (cell_keys_[cell_table_[j] - 1] == c)
-        break;
     }
-  }
   return distinct;
 }
 
@@ -132,10 +136,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   partial_.assign(n_blocks, NormalEquations(centre));
   partial_used_.assign(n_blocks, 0);
   partial_objective_.assign(n_blocks, 0.0);
-  if (deflate) {
+  if (deflate)
     cell_keys_.resize(pairs.size());
-    partial_cells_.assign(n_blocks, 0);
-  }
   // A parallel region costs a thread wake-up, which on a loaded machine can take a
   // scheduler time slice (measured ~5 ms per region, 2 cores, load 5): more than the
   // whole sum for a few thousand pairs (~1 ms). Threads only for large sums
@@ -223,8 +225,6 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         }
         ++local_used;
       }
-      if (deflate)
-        partial_cells_[b] = local_used;
     });
   }
   guard.rethrow();
@@ -238,16 +238,8 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   }
 
   std::size_t effective = used;
-  if (deflate) {
-    // The used cells moved to the front in block order, then counted once each in a
-    // hash set (the count does not depend on the order: deterministic).
-    auto out = cell_keys_.begin();
-    for (std::ptrdiff_t b = 0; b < n_blocks; ++b) {
-      const auto first = cell_keys_.begin() + b * block;
-      out = std::copy(first, first + partial_cells_[b], out);
-    }
-    effective = countDistinct(static_cast<std::size_t>(out - cell_keys_.begin()));
-  }
+  if (deflate) // a hash set: the count does not depend on the order (deterministic)
+    effective = countDistinct(static_cast<std::size_t>(block));
   if (information) {
     // (N_eff / M) sum over points (no 1/M: each correspondence weighs with its own
     // variance, deflated for the correlation of neighbouring correspondences).

@@ -133,14 +133,17 @@ public:
 private:
   struct VoxelLookups;
   std::uint64_t targetKey(const Eigen::Vector3f& p) const;
-  /// The target point of voxel `key` (VoxelHashMap::kNone: none), through `cache`.
-  std::uint32_t findTarget(std::uint64_t key, VoxelLookups& cache) const;
+  /// The voxel key of target point t (the voxel of its first map point).
+  std::uint64_t keyOfTarget(std::uint32_t t) const;
+  /// The target point of voxel `key` (VoxelHashMap::kNone: none), through `cache`
+  /// when given.
+  std::uint32_t findTarget(std::uint64_t key, VoxelLookups* cache) const;
   /// True when a map point with an id >= `first` lies within `radius` of p. Chains
   /// run newest first, so a walk stops at the first older point.
   bool hasPointWithin(const Eigen::Vector3f& p,
                       float radius,
                       std::uint32_t first,
-                      VoxelLookups& cache) const;
+                      VoxelLookups* cache) const;
 
   double epsilon_;
   double target_leaf_;

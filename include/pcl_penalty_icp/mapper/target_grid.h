@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace pcl_penalty_icp {
@@ -106,12 +107,28 @@ public:
                    std::vector<float>& sqr_distances) const override;
 
 private:
+  static constexpr std::uint32_t kNoIndex = 0xffffffffu;
   /// Four entries per 64-byte line, as columns, so that a query computes four
   /// distances at once; the lanes past a cell's count hold +inf coordinates.
   struct alignas(16) Block
   {
     float x[4], y[4], z[4];
     std::uint32_t index[4];
+    void
+    set(int lane, float px, float py, float pz, std::uint32_t i)
+    {
+      x[lane] = px;
+      y[lane] = py;
+      z[lane] = pz;
+      index[lane] = i;
+    }
+    /// Lane l as padding: +inf coordinates (never within reach), no index.
+    void
+    clear(int lane)
+    {
+      const float inf = std::numeric_limits<float>::infinity();
+      set(lane, inf, inf, inf, kNoIndex);
+    }
   };
   struct Cell
   {
@@ -120,7 +137,6 @@ private:
     std::vector<Block> blocks;
   };
   const Cell* cellAt(const Eigen::Vector3i& c) const;
-  static constexpr std::uint32_t kNoIndex = 0xffffffffu;
   /** \brief visit(cell) for the query's cell, then for each other cell within
    * `reach` whose box lies within sqrt(bound()) of q. */
   template <typename Bound, typename Visit>
