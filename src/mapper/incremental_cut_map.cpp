@@ -45,8 +45,8 @@ IncrementalCutMap::IncrementalCutMap(const MapConfig& map,
 , ball_radius_(map.r_max > 0.0
                    ? std::max(map.r_max - fallback.max_translation, 0.5 * map.r_max)
                    : 0.0)
-, scale_distance_(index.rebuild_distance)
-, scale_scans_(index.rebuild_max_scans)
+, publish_distance_(index.rebuild_distance)
+, publish_scans_(index.rebuild_max_scans)
 , params_(params)
 , parallelism_(parallelism)
 , cloud_(pcl::make_shared<Cloud>())
@@ -88,6 +88,8 @@ IncrementalCutMap::load(LocalMap& map,
                         std::vector<std::uint32_t>& todo)
 {
   for (const TargetRef ref : map.tiles().targetsOf(tile)) {
+    if (ref < slot_of_.size() && slot_of_[ref] == kPending)
+      continue; // filed at the next publication
     const std::uint32_t s = addSlot(ref, map.targetPosition(ref));
     const TargetPoint& tp = map.target(ref);
     (*gaussians_)[s] = tp.gaussian();
@@ -104,7 +106,7 @@ IncrementalCutMap::unload(LocalMap& map, std::uint32_t tile)
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (const TargetRef ref : map.tiles().targetsOf(tile)) {
     const std::uint32_t s = ref < slot_of_.size() ? slot_of_[ref] : kNoSlot;
-    if (s == kNoSlot)
+    if (s == kNoSlot || s == kPending)
       continue;
     grid_->erase(s, (*cloud_)[s].getVector3fMap());
     (*cloud_)[s].x = (*cloud_)[s].y = (*cloud_)[s].z = nan;
@@ -244,21 +246,43 @@ IncrementalCutMap::follow(LocalMap& map, const Eigen::Vector3d& sensor)
 void
 IncrementalCutMap::addInserted(LocalMap& map, const Eigen::Vector3d& sensor)
 {
-  const std::vector<TargetRef>& news = map.newTargets();
-  if (news.empty())
-    return;
-  const TargetTiles& tiles = map.tiles();
-  const std::size_t known = loaded_.size(); // tiles before this insertion
-  loaded_.resize(tiles.tileCount(), 0);
   slot_of_.resize(map.targetSize(), kNoSlot);
+  for (const TargetRef ref : map.newTargets()) {
+    pending_.push_back(ref);
+    slot_of_[ref] = kPending;
+  }
+  ++scans_pending_;
+  // The rebuild's cadence: a scan registers against the map as it was at the last
+  // publication, not against the scan before it, so registration errors chain once
+  // per publication instead of once per scan.
+  const bool due = grid_->size() == 0 || scans_pending_ >= publish_scans_
+                   || (sensor - publish_centre_).norm() > publish_distance_;
+  if (!pending_.empty() && due)
+    publish(map, sensor);
+}
+
+void
+IncrementalCutMap::publish(LocalMap& map, const Eigen::Vector3d& sensor)
+{
+  publish_centre_ = sensor;
+  scans_pending_ = 0;
+  std::vector<TargetRef> news;
+  news.swap(pending_);
+  for (const TargetRef ref : news)
+    slot_of_[ref] = kNoSlot;
+  const TargetTiles& tiles = map.tiles();
+  const std::size_t known = published_tiles_; // tiles at the last publication
+  loaded_.resize(tiles.tileCount(), 0);
+  published_tiles_ = loaded_.size();
   std::vector<std::uint32_t> added;
   added.reserve(news.size());
   for (const TargetRef ref : news) {
     const Eigen::Vector3f& p = map.targetPosition(ref);
     const std::uint32_t t = tiles.tileAt(p);
     if (!loaded_[t]) {
-      // A tile this insertion created holds only new points: it is loaded by filing
-      // them one by one. An older unloaded tile gets them when it loads.
+      // A tile created since the last publication holds only pending points: it is
+      // loaded by filing them one by one. An older unloaded tile gets them when it
+      // loads.
       if (t < known
           || !(load_radius_ <= 0.0 || tiles.distanceTo(t, sensor) <= load_radius_))
         continue;
@@ -304,8 +328,8 @@ void
 IncrementalCutMap::updateScale(const Eigen::Vector3d& sensor)
 {
   ++scans_since_scale_;
-  if (have_scale_ && (sensor - scale_centre_).norm() <= scale_distance_
-      && scans_since_scale_ < scale_scans_)
+  if (have_scale_ && (sensor - scale_centre_).norm() <= publish_distance_
+      && scans_since_scale_ < publish_scans_)
     return;
   const std::size_t n = gaussians_->size();
   const std::size_t stride = std::max<std::size_t>(1, n / kScaleSample);
@@ -326,7 +350,8 @@ IncrementalCutMap::memoryBytes() const
   return cloud_->points.capacity() * sizeof(pcl::PointXYZ)
          + gaussians_->capacity() * sizeof(PointGaussian) + grid_->memoryBytes()
          + (slot_ref_.capacity() + slot_of_.capacity() + free_.capacity()
-            + fresh_.capacity() + loaded_list_.capacity() + incomplete_.capacity())
+            + fresh_.capacity() + loaded_list_.capacity() + incomplete_.capacity()
+            + pending_.capacity())
                * sizeof(std::uint32_t)
          + loaded_.capacity();
 }

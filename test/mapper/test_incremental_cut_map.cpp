@@ -136,7 +136,8 @@ TEST(IncrementalCutMap, GaussiansAtInsertionMatchFromScratch)
 
 TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
 {
-  const mp::MapperConfig c = smallConfig();
+  mp::MapperConfig c = smallConfig();
+  c.map_index.rebuild_max_scans = 1; // every insertion is published at once
   mp::LocalMap map(c.map, c.parallelism);
   mp::IncrementalCutMap cut(
       c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
@@ -216,6 +217,67 @@ TEST(IncrementalCutMap, TilesFollowTheSensorAndComeBackUnchanged)
   }
   EXPECT_EQ(matched, 200u);
   EXPECT_GT(cut.planeVariance(), 0.0);
+}
+
+// New points join the search at the rebuild's cadence (3 m or 10 scans), so that the
+// scans in between register against one map rather than each against the last.
+TEST(IncrementalCutMap, NewPointsJoinTheSearchAtTheRebuildCadence)
+{
+  const mp::MapperConfig c = smallConfig();
+  ASSERT_EQ(c.map_index.rebuild_distance, 3.0);
+  ASSERT_EQ(c.map_index.rebuild_max_scans, 10);
+  mp::LocalMap map(c.map, c.parallelism);
+  mp::IncrementalCutMap cut(
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
+  const auto step = [&](double x, float y0) {
+    const Eigen::Vector3d sensor(x, 0, 0);
+    cut.follow(map, sensor);
+    map.insert(patch(-4.f, 4.f, y0, y0 + 0.6f));
+    cut.addInserted(map, sensor);
+  };
+  step(0.0, 0.f); // the first scan is published at once: the search was empty
+  const std::size_t first = map.targetSize();
+  ASSERT_EQ(cut.size(), first);
+  step(1.0, 1.f); // 1 m on: pending
+  step(2.5, 2.f); // 2.5 m from the last publication: pending
+  EXPECT_EQ(cut.size(), first);
+  ASSERT_GT(map.targetSize(), first);
+  std::size_t nn;
+  float d2;
+  cut.search()->knnSearchWithin(map.targetPosition(first), 1, 0.01f, &nn, &d2);
+  EXPECT_EQ(nn, mp::TargetGrid::npos) << "a pending point is found by the search";
+  step(3.5, 3.f); // 3.5 m: the three pending scans are filed, with their Gaussians
+  EXPECT_EQ(cut.size(), map.targetSize());
+  checkSlots(cut);
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t)
+    EXPECT_TRUE(map.target(t).gaussian().valid) << "target " << t;
+  // Standing still: published after ten scans.
+  for (int i = 0; i < 9; ++i)
+    step(3.5, 4.f + float(i));
+  EXPECT_LT(cut.size(), map.targetSize());
+  step(3.5, 13.f);
+  EXPECT_EQ(cut.size(), map.targetSize());
+  checkSlots(cut);
+}
+
+// Tiles loaded while their points are pending file each point once.
+TEST(IncrementalCutMap, TilesLoadedWhilePointsArePendingFileThemOnce)
+{
+  const mp::MapperConfig c = smallConfig();
+  mp::LocalMap map(c.map, c.parallelism);
+  mp::IncrementalCutMap cut(
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
+  // 1 m steps along a 120 m strip: new tiles appear (and load) between publications,
+  // old ones unload.
+  for (double x = 0.0; x <= 120.0; x += 1.0) {
+    const Eigen::Vector3d sensor(x, 0, 0);
+    cut.follow(map, sensor);
+    map.insert(patch(float(x) - 20.f, float(x) + 20.f, -3.f, 3.f));
+    cut.addInserted(map, sensor);
+  }
+  const std::size_t live = checkSlots(cut); // one slot per point, each in the grid
+  EXPECT_GT(live, 1000u);
+  EXPECT_LT(live, map.targetSize());
 }
 
 } // namespace

@@ -42,6 +42,13 @@ namespace mapper {
  *   the points counted reach a quarter of those its Gaussian was computed from, it is
  *   recomputed (a Gaussian from k points is final). A Gaussian whose ball reaches an
  *   unloaded tile is recomputed when that tile loads.
+ * - Publication: new registration points join the search (and get their Gaussians)
+ *   at the rebuild's cadence (index.rebuild_distance, index.rebuild_max_scans), not
+ *   at once. The scans in between register against the same map, as with the
+ *   rebuilt kd-tree, instead of each against the one before it: otherwise each
+ *   scan's registration error passes into the next (mini, baseline, 80 scans: ATE
+ *   1.39 m filing at once, 0.43 m at the cadence, 0.41 m rebuilding). Filing them
+ *   costs only the new points; rebuild_max_scans = 1 files every scan.
  * - Cut: the grid answers only within r_max - fallback.max_translation of the prior
  *   (TargetGrid::setBall), so every target used lies within r_max of the final pose.
  * r_max <= 0: every tile is loaded and the ball is off (no cut). */
@@ -64,8 +71,11 @@ public:
    * search ball; returns how many tiles it loaded or unloaded. */
   std::size_t follow(LocalMap& map, const Eigen::Vector3d& sensor);
 
-  /** \brief Files the registration points the last map.insert() created (those in
-   * loaded tiles, and in new tiles near `sensor`) and updates the Gaussians. */
+  /** \brief Queues the registration points the last map.insert() created; once the
+   * sensor (`sensor`, the registered pose) moved more than index.rebuild_distance
+   * since the last publication, or index.rebuild_max_scans scans were queued, or the
+   * search is empty, publishes them: files those in loaded tiles and in new tiles
+   * near `sensor`, and updates the Gaussians. */
   void addInserted(LocalMap& map, const Eigen::Vector3d& sensor);
 
   const Cloud::Ptr&
@@ -105,6 +115,7 @@ public:
 
 private:
   static constexpr std::uint32_t kNoSlot = 0xffffffffu;
+  static constexpr std::uint32_t kPending = 0xfffffffeu; ///< slot_of_: not yet filed
   void load(LocalMap& map, std::uint32_t tile, std::vector<std::uint32_t>& todo);
   void unload(LocalMap& map, std::uint32_t tile);
   std::uint32_t addSlot(TargetRef ref, const Eigen::Vector3f& p);
@@ -121,13 +132,15 @@ private:
   void compute(LocalMap& map,
                const std::vector<std::uint32_t>& slots,
                std::vector<std::uint32_t>* neighbours);
+  /** \brief Files the pending registration points and updates the Gaussians. */
+  void publish(LocalMap& map, const Eigen::Vector3d& sensor);
   void updateScale(const Eigen::Vector3d& sensor);
 
-  double load_radius_;   ///< <= 0: every tile
-  double unload_radius_; ///< <= 0: never
-  double ball_radius_;   ///< <= 0: no ball
-  double scale_distance_;
-  int scale_scans_;
+  double load_radius_;      ///< <= 0: every tile
+  double unload_radius_;    ///< <= 0: never
+  double ball_radius_;      ///< <= 0: no ball
+  double publish_distance_; ///< m: index.rebuild_distance
+  int publish_scans_;       ///< index.rebuild_max_scans
   int scans_since_scale_ = 0;
   GaussianEstimationParams params_;
   Parallelism parallelism_;
@@ -143,6 +156,10 @@ private:
   std::vector<std::uint32_t> incomplete_; ///< slots whose Gaussian ball is cut
   std::vector<std::uint32_t> fresh_;      ///< per slot: epoch_ when filed last insert
   std::uint32_t epoch_ = 0;
+  std::vector<TargetRef> pending_; ///< inserted since the last publication
+  int scans_pending_ = 0;
+  std::size_t published_tiles_ = 0; ///< the map's tiles at the last publication
+  Eigen::Vector3d publish_centre_ = Eigen::Vector3d::Zero();
   double plane_variance_ = 0.0;
   bool have_scale_ = false;
   Eigen::Vector3d scale_centre_ = Eigen::Vector3d::Zero();
