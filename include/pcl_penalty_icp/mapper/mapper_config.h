@@ -100,19 +100,21 @@ struct MapConfig
  * `map_index`. */
 struct MapIndexConfig
 {
-  /// The cut map's index. Incremental: the cut map's search is a voxel grid of cells
-  /// twice icp.max_correspondence_distance, and the Gaussian of a registration point
-  /// is computed when it is inserted; rebuild_distance and rebuild_max_scans then only
-  /// set how often the scale s is re-measured. It removes the rebuild spikes (mini,
-  /// one scan in 4: p99 94 instead of 226 ms per scan, same median) but on the real
-  /// nuScenes keyframes its maps are now as good (bench_real: every ATE within 4 mm)
-  /// but in baseline mode on the simulator it drifts far more (mini: RPE/10 m 0.63 vs
-  /// 0.05 m; forest loses track), so the default stays Rebuild until that is
-  /// understood (README).
-  MapIndex type = MapIndex::Rebuild;
-  /// m: the cut-map kd-tree is rebuilt when the sensor moved this far since the last
-  /// build (or after `rebuild_max_scans` scans); in between it is reused unchanged.
-  /// The ball is gathered with radius map.r_max - rebuild_distance -
+  /// The cut map's index. Incremental (default): the cut map's search is a voxel grid
+  /// of cells twice icp.max_correspondence_distance, the Gaussian of a registration
+  /// point is computed when it is filed, and new points are filed at the cadence
+  /// below. It removes the rebuild spikes (mini, one scan in 4: p99 44 instead of
+  /// 144 ms per scan, median 21 against 22 ms) with maps as good: bench_real every ATE
+  /// within 4 mm; bench_paper seed 1 penalty lake 3.9 against 4.9 m ATE, skidoo equal
+  /// (README). Rebuild: the naive kd-tree over the cut map, rebuilt at the cadence.
+  MapIndex type = MapIndex::Incremental;
+  /// m: the cadence at which the map seen by the registration changes. Incremental:
+  /// the points inserted since are filed in the search (and the scale s re-measured)
+  /// once the sensor moved this far since the last filing, or after
+  /// `rebuild_max_scans` scans, so that the scans in between register against the same
+  /// map instead of each against the one before (mini baseline, 80 scans: ATE 1.39 m
+  /// filing every scan, 0.43 m at this cadence). Rebuild: the cut-map kd-tree is
+  /// rebuilt then, gathered with radius map.r_max - rebuild_distance -
   /// fallback.max_translation (94 m). 3 m: on `lake` at one scan in 5 (5 m/s) 2 m
   /// rebuilds (kd-tree + new Gaussians) at every scan, about half the time per scan,
   /// while the mini baseline ATE is as good at 3 m (0.16 m; 0.18 m at 2 m, 0.20 m at
