@@ -45,6 +45,7 @@ IncrementalCutMap::IncrementalCutMap(const MapConfig& map,
 , ball_radius_(map.r_max > 0.0
                    ? std::max(map.r_max - fallback.max_translation, 0.5 * map.r_max)
                    : 0.0)
+, min_points_(fallback.min_correspondences)
 , publish_distance_(index.rebuild_distance)
 , publish_scans_(index.rebuild_max_scans)
 , params_(params)
@@ -255,7 +256,7 @@ IncrementalCutMap::addInserted(LocalMap& map, const Eigen::Vector3d& sensor)
   // The rebuild's cadence: a scan registers against the map as it was at the last
   // publication, not against the scan before it, so registration errors chain once
   // per publication instead of once per scan.
-  const bool due = grid_->size() == 0 || scans_pending_ >= publish_scans_
+  const bool due = grid_->size() < min_points_ || scans_pending_ >= publish_scans_
                    || (sensor - publish_centre_).norm() > publish_distance_;
   if (!pending_.empty() && due)
     publish(map, sensor);

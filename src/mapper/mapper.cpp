@@ -136,10 +136,15 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
     if (!(config_.icp.scale > 0.0) && incremental_->planeVariance() > 0.0)
       icp_->setScale(1.0 / incremental_->planeVariance());
   } else {
-    if (cut_->update(*map_, sensor)) {
+    // Too small to register against (a scan was just inserted at the prior's pose, see
+    // below): rebuilt at once instead of at the cadence.
+    if (cut_->update(
+            *map_, sensor, cut_->size() < config_.fallback.min_correspondences)) {
       report.cut_map_rebuilt = true;
-      icp_->setInputTarget(cut_->cloud());
-      icp_->setTargetSearch(cut_->tree()->batchTree());
+      if (!cut_->cloud()->empty()) { // else nothing is registered (below)
+        icp_->setInputTarget(cut_->cloud());
+        icp_->setTargetSearch(cut_->tree()->batchTree());
+      }
     }
     icp_->setTargetGaussians(cut_->gaussians());
     cut_size = cut_->size();
@@ -150,8 +155,15 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
     report.fallback_reason = why;
     return prior.T_map_scan;
   };
-  if (cut_size < config_.fallback.min_correspondences)
-    return fail("cut map has " + std::to_string(cut_size) + " points");
+  if (cut_size < config_.fallback.min_correspondences) {
+    // Nothing to register against (the map was left behind, e.g. across a lidar
+    // outage longer than r_max): the scan starts the map here at the prior's pose, as
+    // the first scan does. Dropping it would leave every later scan with the same
+    // empty cut map, and the map would end here.
+    report.starts_map = true;
+    return fail("cut map has " + std::to_string(cut_size)
+                + " points: the scan starts the map here, at the prior's pose");
+  }
 
   const Penalties penalties = penaltiesFor(prior);
   report.penalties = penalties.size();
@@ -279,7 +291,7 @@ Mapper::process(const io::Frame& frame)
     insert = false;
   } else if (config_.mode != MapperMode::Prior && map_->size() > 0) {
     T = registerScan(scan.voxel, prior, report);
-    insert = !report.fallback;
+    insert = !report.fallback || report.starts_map;
   }
   report.time_register_ms = msSince(t0);
   if (report.fallback) {

@@ -229,14 +229,20 @@ TEST(IncrementalCutMap, NewPointsJoinTheSearchAtTheRebuildCadence)
   mp::LocalMap map(c.map, c.parallelism);
   mp::IncrementalCutMap cut(
       c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
-  const auto step = [&](double x, float y0) {
+  const auto step = [&](double x, float y0, float width = 0.6f) {
     const Eigen::Vector3d sensor(x, 0, 0);
     cut.follow(map, sensor);
-    map.insert(patch(-4.f, 4.f, y0, y0 + 0.6f));
+    map.insert(patch(-4.f, 4.f, y0, y0 + width));
     cut.addInserted(map, sensor);
   };
-  step(0.0, 0.f); // the first scan is published at once: the search was empty
+  // While the search holds fewer points than a registration needs
+  // (fallback.min_correspondences), new points are published at once.
+  step(0.0, -3.f, 0.6f); // 54 points
+  ASSERT_LT(map.targetSize(), c.fallback.min_correspondences);
+  EXPECT_EQ(cut.size(), map.targetSize());
+  step(0.0, -2.f, 2.f); // 54 + 189 points, 0 m and 1 scan since: published all the same
   const std::size_t first = map.targetSize();
+  ASSERT_GE(first, c.fallback.min_correspondences);
   ASSERT_EQ(cut.size(), first);
   step(1.0, 1.f); // 1 m on: pending
   step(2.5, 2.f); // 2.5 m from the last publication: pending

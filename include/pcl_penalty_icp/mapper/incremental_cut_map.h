@@ -74,7 +74,8 @@ public:
   /** \brief Queues the registration points the last map.insert() created; once the
    * sensor (`sensor`, the registered pose) moved more than index.rebuild_distance
    * since the last publication, or index.rebuild_max_scans scans were queued, or the
-   * search is empty, publishes them: files those in loaded tiles and in new tiles
+   * search has fewer than fallback.min_correspondences points (too few to register
+   * against), publishes them: files those in loaded tiles and in new tiles
    * near `sensor`, and updates the Gaussians. */
   void addInserted(LocalMap& map, const Eigen::Vector3d& sensor);
 
@@ -139,6 +140,7 @@ private:
   double load_radius_;      ///< <= 0: every tile
   double unload_radius_;    ///< <= 0: never
   double ball_radius_;      ///< <= 0: no ball
+  std::size_t min_points_;  ///< fallback.min_correspondences: fewer, publish at once
   double publish_distance_; ///< m: index.rebuild_distance
   int publish_scans_;       ///< index.rebuild_max_scans
   int scans_since_scale_ = 0;

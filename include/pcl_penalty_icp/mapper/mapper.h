@@ -56,6 +56,9 @@ struct ScanReport
   double cpu_ms = 0.0;
   bool fallback = false; ///< the pose is the prior's (registration failed or skipped)
   bool skipped = false;  ///< the frame was ignored (out-of-order stamp); no pose added
+  /// A fallback whose scan was inserted at the prior's pose: the cut map had fewer
+  /// than fallback.min_correspondences points, nothing to register against.
+  bool starts_map = false;
   std::string fallback_reason;
   std::string translation_source; ///< of the prior
   std::string rotation_source;
