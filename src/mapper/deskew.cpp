@@ -190,7 +190,8 @@ imuAngularVelocity(const std::vector<io::ImuSample>& samples,
 
 std::vector<float>
 azimuthPointTimes(const pcl::PointCloud<pcl::PointXYZI>& scan,
-                  const io::SweepTiming& timing)
+                  const io::SweepTiming& timing,
+                  const Parallelism& parallelism)
 {
   std::vector<float> out;
   if (timing.stamp == io::SweepTiming::Stamp::None)
@@ -201,7 +202,12 @@ azimuthPointTimes(const pcl::PointCloud<pcl::PointXYZI>& scan,
   const double s = timing.clockwise ? -1.0 : 1.0;
   const double two_pi = 2.0 * M_PI;
   out.resize(scan.size(), 0.0f);
-  for (std::size_t i = 0; i < scan.size(); ++i) {
+  const auto n = static_cast<std::ptrdiff_t>(scan.size());
+  // Arithmetic only in the loop: nothing can throw out of the parallel region.
+#pragma omp parallel for schedule(                                                     \
+    static) if (scan.size() >= parallelism.min_points_for_threads_search)              \
+    num_threads(parallelism.ompThreads())
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     const auto& p = scan[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       continue;
@@ -215,7 +221,9 @@ azimuthPointTimes(const pcl::PointCloud<pcl::PointXYZI>& scan,
 }
 
 std::vector<float>
-framePointTimes(const io::Frame& frame, std::string& source)
+framePointTimes(const io::Frame& frame,
+                std::string& source,
+                const Parallelism& parallelism)
 {
   source.clear();
   if (!frame.scan)
@@ -231,7 +239,7 @@ framePointTimes(const io::Frame& frame, std::string& source)
     source = "none (point times beyond 1 s of the stamp)";
     return {};
   }
-  std::vector<float> t = azimuthPointTimes(*frame.scan, frame.sweep);
+  std::vector<float> t = azimuthPointTimes(*frame.scan, frame.sweep, parallelism);
   if (!t.empty())
     source = "azimuth";
   return t;
@@ -240,27 +248,35 @@ framePointTimes(const io::Frame& frame, std::string& source)
 void
 deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
            const std::vector<float>& times,
-           const SweepMotion& motion)
+           const SweepMotion& motion,
+           const Parallelism& parallelism)
 {
   if (times.size() != scan.size())
     throw std::invalid_argument("deskewScan: " + std::to_string(times.size())
                                 + " point times for " + std::to_string(scan.size())
                                 + " points");
-  // Points fired together (one column of a spinning lidar) share a time, and
-  // consecutive points often come from the same column: the pose of the last time
-  // is kept (the same value, computed once).
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  float t_of_T = std::numeric_limits<float>::quiet_NaN();
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    auto& p = scan[i];
-    if (!(times[i] == t_of_T)) {
-      t_of_T = times[i];
-      T = sweepPose(motion, static_cast<double>(t_of_T));
+  const auto n = static_cast<std::ptrdiff_t>(scan.size());
+  // Arithmetic only in the loop: nothing can throw out of the parallel region.
+#pragma omp parallel if (scan.size() >= parallelism.min_points_for_threads_search)     \
+    num_threads(parallelism.ompThreads())
+  {
+    // Points fired together (one column of a spinning lidar) share a time, and
+    // consecutive points often come from the same column: the pose of the last time
+    // is kept (the same value, computed once; per thread, so the same for any count).
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    float t_of_T = std::numeric_limits<float>::quiet_NaN();
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      auto& p = scan[i];
+      if (!(times[i] == t_of_T)) {
+        t_of_T = times[i];
+        T = sweepPose(motion, static_cast<double>(t_of_T));
+      }
+      const Eigen::Vector3d q = T * Eigen::Vector3d(p.x, p.y, p.z); // D2
+      p.x = static_cast<float>(q.x());
+      p.y = static_cast<float>(q.y());
+      p.z = static_cast<float>(q.z());
     }
-    const Eigen::Vector3d q = T * Eigen::Vector3d(p.x, p.y, p.z); // D2
-    p.x = static_cast<float>(q.x());
-    p.y = static_cast<float>(q.y());
-    p.z = static_cast<float>(q.z());
   }
 }
 

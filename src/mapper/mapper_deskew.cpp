@@ -16,7 +16,8 @@ Mapper::deskewed(const io::Frame& frame, ScanReport& report) const
     return frame.scan;
   }
   std::string times_source;
-  const std::vector<float> times = framePointTimes(frame, times_source);
+  const std::vector<float> times
+      = framePointTimes(frame, times_source, config_.parallelism);
   if (times.empty()) {
     report.deskew = times_source.empty() ? "none (no point times, no sweep timing)"
                                          : times_source;
@@ -51,7 +52,7 @@ Mapper::deskewed(const io::Frame& frame, ScanReport& report) const
     return frame.scan;
   }
   auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>(*frame.scan);
-  deskewScan(*out, times, motion);
+  deskewScan(*out, times, motion, config_.parallelism);
   report.deskew
       = times_source + ", rotation "
         + (motion.rotation_source.empty() ? "none" : motion.rotation_source)

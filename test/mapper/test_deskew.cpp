@@ -288,3 +288,35 @@ TEST(Deskew, AzimuthTimesOfKitti360IncreaseOverEachRing)
   EXPECT_GE(*lo, -0.05f);
   EXPECT_LE(*hi, 0.05f);
 }
+
+// The KITTI-360 sweep's times and its deskew are the same bits with one thread and
+// with several (each thread keeps its own last pose; no shared state).
+TEST(Deskew, ThreadCountDoesNotChangeTimesOrPoints)
+{
+  const std::string dir = std::string(PPI_SHARED_DATA_DIR)
+                          + "/kitti360_0000_3000-3029/velodyne_points/data";
+  if (!std::filesystem::is_directory(dir))
+    GTEST_SKIP() << dir << " not found";
+  const auto ds = io::ScanFolderDataset::open(dir);
+  const io::Frame f = ds->frame(0);
+  Parallelism serial, threads;
+  serial.threads = 1;
+  threads.threads = 3; // more than this machine's cores: uneven chunks
+  threads.min_points_for_threads_search = 1;
+  std::string source;
+  const std::vector<float> t1 = mp::framePointTimes(f, source, serial);
+  const std::vector<float> t3 = mp::framePointTimes(f, source, threads);
+  ASSERT_GT(t1.size(), 100000u);
+  EXPECT_TRUE(t1 == t3);
+  const mp::SweepMotion m = arcMotion();
+  pcl::PointCloud<pcl::PointXYZI> a = *f.scan, b = *f.scan;
+  mp::deskewScan(a, t1, m, serial);
+  mp::deskewScan(b, t1, m, threads);
+  std::size_t differ = 0, moved = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    differ += !(a[i].getVector3fMap() == b[i].getVector3fMap());
+    moved += !(a[i].getVector3fMap() == (*f.scan)[i].getVector3fMap());
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(moved, a.size() / 2); // the deskew did move the points
+}

@@ -37,6 +37,8 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/parallelism.h>
+
 #include <pcl_penalty_icp/io/frame.h>
 
 #include <pcl/point_cloud.h>
@@ -112,21 +114,28 @@ std::optional<ImuRotationFit> imuRotationFit(const std::vector<io::ImuSample>& s
                                              const Eigen::Matrix3d& R_scan_imu);
 
 /** \brief Per-point times of D3 (s from the stamp), one per point of `scan`
- * (non-finite points get 0). Empty when `timing.stamp` is None. */
+ * (non-finite points get 0). Empty when `timing.stamp` is None. In parallel from
+ * parallelism.min_points_for_threads_search points on (the same times). */
 std::vector<float> azimuthPointTimes(const pcl::PointCloud<pcl::PointXYZI>& scan,
-                                     const io::SweepTiming& timing);
+                                     const io::SweepTiming& timing,
+                                     const Parallelism& parallelism = Parallelism());
 
 /** \brief The times to deskew `frame` with: its time field when it has one per point
  * ("point-time"), else D3 from its sweep timing ("azimuth"), else none (""). A time
  * field whose values are not finite or reach beyond 1 s from the stamp (absolute
  * stamps, or a unit mistake) is not a sweep's: none, with `source` saying why. */
-std::vector<float> framePointTimes(const io::Frame& frame, std::string& source);
+std::vector<float> framePointTimes(const io::Frame& frame,
+                                   std::string& source,
+                                   const Parallelism& parallelism = Parallelism());
 
 /** \brief D2 applied to every point of `scan` in place (intensity kept). `times` must
- * hold one time per point; throws std::invalid_argument otherwise. */
+ * hold one time per point; throws std::invalid_argument otherwise. In parallel from
+ * parallelism.min_points_for_threads_search points on (the same points for any
+ * thread count). */
 void deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
                 const std::vector<float>& times,
-                const SweepMotion& motion);
+                const SweepMotion& motion,
+                const Parallelism& parallelism = Parallelism());
 
 } // namespace mapper
 } // namespace pcl_penalty_icp
