@@ -99,22 +99,29 @@ LocalMap::hasPointWithin(const Eigen::Vector3f& p,
                          VoxelLookups* cache) const
 {
   // Map points are chained per target voxel: look in every voxel the ball
-  // touches (one to eight when radius <= target_leaf / 2).
+  // touches (one to eight when radius <= target_leaf / 2), p's own first (where a
+  // point within the radius most likely is; the answer does not depend on the order).
   const Eigen::Vector3f r = Eigen::Vector3f::Constant(radius);
   const Eigen::Vector3i lo = voxelCell(p - r, target_leaf_);
   const Eigen::Vector3i hi = voxelCell(p + r, target_leaf_);
+  const Eigen::Vector3i own = voxelCell(p, target_leaf_);
   const float r2 = radius * radius;
+  const auto anyWithin = [&](int ix, int iy, int iz) {
+    const std::uint32_t t = findTarget(voxelKey(ix, iy, iz), cache);
+    if (t == VoxelHashMap::kNone)
+      return false;
+    for (std::uint32_t i = targets_[t].head_; i != kNoPoint && i >= first; i = next_[i])
+      if ((xyz_[i] - p).squaredNorm() < r2)
+        return true;
+    return false;
+  };
+  if (anyWithin(own.x(), own.y(), own.z()))
+    return true;
   for (int ix = lo.x(); ix <= hi.x(); ++ix)
     for (int iy = lo.y(); iy <= hi.y(); ++iy)
-      for (int iz = lo.z(); iz <= hi.z(); ++iz) {
-        const std::uint32_t t = findTarget(voxelKey(ix, iy, iz), cache);
-        if (t == VoxelHashMap::kNone)
-          continue;
-        for (std::uint32_t i = targets_[t].head_; i != kNoPoint && i >= first;
-             i = next_[i])
-          if ((xyz_[i] - p).squaredNorm() < r2)
-            return true;
-      }
+      for (int iz = lo.z(); iz <= hi.z(); ++iz)
+        if (Eigen::Vector3i(ix, iy, iz) != own && anyWithin(ix, iy, iz))
+          return true;
   return false;
 }
 
