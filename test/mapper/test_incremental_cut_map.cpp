@@ -100,6 +100,20 @@ checkSlots(const mp::IncrementalCutMap& cut)
   return live;
 }
 
+// A sensor driven along x from 0 to `end` in `step`s, each scan a patch of the strip
+// |y| < 3 reaching `reach` ahead of and behind it.
+void
+driveAlongX(
+    mp::LocalMap& map, mp::IncrementalCutMap& cut, double end, double step, float reach)
+{
+  for (double x = 0.0; x <= end; x += step) {
+    const Eigen::Vector3d sensor(x, 0, 0);
+    cut.follow(map, sensor);
+    map.insert(patch(float(x) - reach, float(x) + reach, -3.f, 3.f));
+    cut.addInserted(map, sensor);
+  }
+}
+
 TEST(IncrementalCutMap, GaussiansAtInsertionMatchFromScratch)
 {
   const mp::MapperConfig c = smallConfig();
@@ -174,12 +188,7 @@ TEST(IncrementalCutMap, TilesFollowTheSensorAndComeBackUnchanged)
   mp::IncrementalCutMap cut(
       c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
   // A 200 m strip mapped along x.
-  for (double x = 0.0; x <= 200.0; x += 10.0) {
-    const Eigen::Vector3d sensor(x, 0, 0);
-    cut.follow(map, sensor);
-    map.insert(patch(float(x) - 5.f, float(x) + 5.f, -3.f, 3.f));
-    cut.addInserted(map, sensor);
-  }
+  driveAlongX(map, cut, 200.0, 10.0, 5.f);
   const std::size_t at_end = checkSlots(cut);
   // Loaded: every target of a tile within r_max + radius; none beyond the unload
   // radius (r_max + radius + one tile).
@@ -275,12 +284,7 @@ TEST(IncrementalCutMap, TilesLoadedWhilePointsArePendingFileThemOnce)
       c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
   // 1 m steps along a 120 m strip: new tiles appear (and load) between publications,
   // old ones unload.
-  for (double x = 0.0; x <= 120.0; x += 1.0) {
-    const Eigen::Vector3d sensor(x, 0, 0);
-    cut.follow(map, sensor);
-    map.insert(patch(float(x) - 20.f, float(x) + 20.f, -3.f, 3.f));
-    cut.addInserted(map, sensor);
-  }
+  driveAlongX(map, cut, 120.0, 1.0, 20.f);
   const std::size_t live = checkSlots(cut); // one slot per point, each in the grid
   EXPECT_GT(live, 1000u);
   EXPECT_LT(live, map.targetSize());
