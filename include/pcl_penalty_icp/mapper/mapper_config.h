@@ -103,14 +103,15 @@ struct MapIndexConfig
   /// The cut map's index. Incremental (default): the cut map's search is a voxel grid
   /// of cells twice icp.max_correspondence_distance, the Gaussian of a registration
   /// point is computed when it is filed, and new points are filed at the cadence
-  /// below. It removes the rebuild spikes (mini, one scan in 4: p99 44 instead of
-  /// 144 ms per scan, median 21 against 22 ms) with maps as good: bench_real every ATE
-  /// within 4 mm; bench_paper seed 1 penalty lake 3.9 against 4.9 m ATE, skidoo equal
-  /// (README). Rebuild: the naive kd-tree over the cut map, rebuilt at the cadence.
+  /// below. It removes the rebuild spikes (mini, one scan in 4: p99 57 instead of
+  /// 147 ms per scan, median 20.6 against 23.7 ms) with maps as good: bench_real every
+  /// ATE within 2 mm; bench_paper seed 1 penalty lake 3.9 against 4.9 m ATE, skidoo
+  /// equal (README). Rebuild: the naive kd-tree over the cut map, rebuilt at the
+  /// cadence.
   MapIndex type = MapIndex::Incremental;
   /// m: the cadence at which the map seen by the registration changes. Incremental:
-  /// the points inserted since are filed in the search (and the scale s re-measured)
-  /// once the sensor moved this far since the last filing, or after
+  /// the points inserted since are filed in the search (the scale s is re-measured at
+  /// the same cadence) once the sensor moved this far since the last filing, or after
   /// `rebuild_max_scans` scans, so that the scans in between register against the same
   /// map instead of each against the one before (mini baseline, 80 scans: ATE 1.39 m
   /// filing every scan, 0.43 m at this cadence). Rebuild: the cut-map kd-tree is
