@@ -173,7 +173,8 @@ TEST_P(OutageLongerThanRmax, TheMapGoesOnWhereTheScansReturn)
   ASSERT_GT(first_back, outage_end);
   // Room B is in the map, at its place: map points near its far wall (x = 320 m).
   std::size_t near_wall = 0;
-  for (const auto& p : *mapper.mapPoints())
+  const auto map_points = mapper.mapPoints(); // a new cloud: keep it alive for the loop
+  for (const auto& p : *map_points)
     near_wall += std::abs(p.x - float(room_b.x() + 20.0)) < 0.1f;
   EXPECT_GT(near_wall, 500u);
 }
