@@ -11,10 +11,12 @@
 //               [--every 5] [--max-scans 0] [--out bench_paper_out] [--data DIR]
 //               [--no-rmax] [--samples 20000] [--seed 0]
 //               [--motion-distortion on|off] [--deskew on|off]
-//               [--map-index incremental|rebuild]
+//               [--map-index incremental|rebuild] [--config YAML]
 //
 // The simulated scans are motion-distorted (the simulator's default) unless
-// --motion-distortion off; the mapper deskews them unless --deskew off. Crispness is
+// --motion-distortion off; the mapper deskews them unless --deskew off. --config
+// gives the base MapperConfig of every run; --deskew and --map-index, when given,
+// override its values. Crispness is
 // measured on the map and on the scans stacked at the run's poses (one point in 4 of
 // every mapped scan, as the mapper used it: the same points for every run).
 //
@@ -48,6 +50,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -69,10 +72,12 @@ struct Options
   std::size_t samples = 20000;
   std::uint64_t seed = 0; // 0: the preset's
   bool distortion = true;
-  bool deskew = true;
-  ppi::mapper::MapIndex map_index = ppi::mapper::MapperConfig().map_index.type;
-  /// YAML of MapperConfig keys: the base of every run (mode, deskew, map index and
-  /// skidoo's epsilon are then set as usual), to compare configurations on one dataset.
+  /// --deskew and --map-index: when given they override --config's values, otherwise
+  /// the config's (or the defaults) are used.
+  std::optional<bool> deskew;
+  std::optional<ppi::mapper::MapIndex> map_index;
+  /// YAML of MapperConfig keys: the base of every run (mode and skidoo's epsilon are
+  /// then set as usual), to compare configurations on one dataset.
   std::string config;
 };
 
@@ -262,6 +267,10 @@ main(int argc, char** argv)
       return 1;
     }
   }
+  if (opt.deskew)
+    base.scan.deskew = *opt.deskew;
+  if (opt.map_index)
+    base.map_index.type = *opt.map_index;
   if (opt.data.empty())
     opt.data = opt.out + "/datasets";
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
@@ -302,8 +311,6 @@ main(int argc, char** argv)
       for (const auto& m : opt.modes) {
         ppi::mapper::MapperConfig c = base;
         c.mode = ppi::mapper::parseMapperMode(m);
-        c.scan.deskew = opt.deskew;
-        c.map_index.type = opt.map_index;
         if (preset == "skidoo")
           c.map.epsilon = 0.10; // the paper's value for the 2 km loop (memory)
         runs.emplace_back(ppi::mapper::toString(c.mode), c);
@@ -311,8 +318,6 @@ main(int argc, char** argv)
       if (opt.no_rmax) {
         ppi::mapper::MapperConfig c = base;
         c.map.r_max = 0.0;
-        c.scan.deskew = opt.deskew;
-        c.map_index.type = opt.map_index;
         if (preset == "skidoo")
           c.map.epsilon = 0.10;
         runs.emplace_back("penalty-nocut", c);
@@ -382,8 +387,8 @@ main(int argc, char** argv)
   std::ostringstream md;
   md << "# bench_paper\n\nSimulated presets (every " << opt.every
      << " scans, motion distortion " << (opt.distortion ? "on" : "off") << ", deskew "
-     << (opt.deskew ? "on" : "off") << ", map index "
-     << ppi::mapper::toString(opt.map_index)
+     << (base.scan.deskew ? "on" : "off") << ", map index "
+     << ppi::mapper::toString(base.map_index.type)
      << "), the four mapper configurations. ATE/RPE/loop gap in m against the "
         "simulator's ground truth; crispness on the map and on the scans stacked at "
         "the run's poses (stacked: one point in 4 of every scan, the same points for "
