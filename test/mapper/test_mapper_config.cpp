@@ -207,9 +207,9 @@ TEST(MapperConfig, EveryFlatKeyNamesItsNewKey)
   // The sections are read as they are, only the former scalar map_index moved.
   EXPECT_EQ(mp::loadMapperConfigYaml(files.write("index.yaml",
                                                  "map_index:\n  type: "
-                                                 "incremental\n"))
+                                                 "rebuild\n"))
                 .map_index.type,
-            mp::MapIndex::Incremental);
+            mp::MapIndex::Rebuild); // not the default
 }
 
 TEST(MapperConfig, UnknownKeysInsideSectionsAreNamedWithTheirSection)
@@ -273,7 +273,7 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
   c.map.gaussian_k = 17;
   c.map.gaussian_radius = 1.25;
   c.map.gaussian_min_neighbours = 5;
-  c.map_index = {mp::MapIndex::Incremental, 2.5, 7};
+  c.map_index = {mp::MapIndex::Rebuild, 2.5, 7}; // not the default
   c.icp.max_iterations = 33;
   c.icp.max_correspondence_distance = 0.8;
   c.icp.translation_epsilon = 2e-4;
@@ -298,7 +298,7 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
   const std::string yaml = mp::toYaml(c);
   for (const char* section : {"\nscan:\n  min_range: ",
                               "\nmap:\n  epsilon: ",
-                              "\nmap_index:\n  type: incremental\n",
+                              "\nmap_index:\n  type: rebuild\n",
                               "\nicp:\n",
                               "\n  robust_kernel:\n    type: cauchy\n",
                               "\nprior:\n",
@@ -315,7 +315,7 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
   EXPECT_FALSE(r.scan.deskew_use_imu);
   EXPECT_EQ(r.map.epsilon, c.map.epsilon); // bit for bit
   EXPECT_EQ(r.map.r_max, 0.0);
-  EXPECT_EQ(r.map_index.type, mp::MapIndex::Incremental);
+  EXPECT_EQ(r.map_index.type, mp::MapIndex::Rebuild);
   EXPECT_EQ(r.map_index.rebuild_max_scans, 7);
   EXPECT_TRUE(r.icp.stop_when_objective_rises);
   EXPECT_EQ(r.icp.cost_mode, ppi::CostMode::PointToGaussian);

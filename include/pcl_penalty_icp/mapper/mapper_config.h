@@ -100,17 +100,17 @@ struct MapConfig
  * `map_index`. */
 struct MapIndexConfig
 {
-  /// The cut map's index. Rebuild (default): the naive kd-tree over the cut map,
-  /// rebuilt at the cadence below. Incremental: the cut map's search is a voxel grid
+  /// The cut map's index. Incremental (default): the cut map's search is a voxel grid
   /// of cells twice icp.max_correspondence_distance, the Gaussian of a registration
   /// point is computed when it is filed, and new points are filed at the cadence
   /// below. It removes the rebuild spikes (mini, one scan in 4: p99 57 instead of
-  /// 147 ms per scan, median 20.6 against 23.7 ms) with the same maps on the real
-  /// keyframes (bench_real: every ATE within 2 mm) and on bench_paper penalty (seed 1:
-  /// lake 3.9 against 4.9 m ATE, skidoo equal), but in baseline mode on bench_paper's
-  /// lake it drifts more on all three seeds (ATE 46 / 12.9 / 123 m against 15 / 6.2 /
-  /// 27.5 m), so it is not the default until that is understood (README).
-  MapIndex type = MapIndex::Rebuild;
+  /// 147 ms per scan, median 20.6 against 23.7 ms) with maps as good: bench_real every
+  /// ATE within 2 mm; bench_paper penalty, seeds 1-4, lake ATE lower on all four
+  /// (median 6.7 against 12.0 m), skidoo within 4 mm; baseline (no GNSS, chaotic: one
+  /// parameter nudged moves an ATE by 2x) medians of lake's 9 seeds 12.9 against
+  /// 15.0 m, either index ahead seed by seed (README). Rebuild: the naive kd-tree over
+  /// the cut map, rebuilt at the cadence below.
+  MapIndex type = MapIndex::Incremental;
   /// m: the cadence at which the map seen by the registration changes. Incremental:
   /// the points inserted since are filed in the search (the scale s is re-measured at
   /// the same cadence) once the sensor moved this far since the last filing, or after
