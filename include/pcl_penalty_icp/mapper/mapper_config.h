@@ -105,7 +105,7 @@ struct MapIndexConfig
   /// point is computed when it is filed, and new points are filed at the cadence
   /// below. It removes the rebuild spikes (mini, one scan in 4: p99 57 instead of
   /// 147 ms per scan, median 20.6 against 23.7 ms) with maps as good: bench_real every
-  /// ATE within 2 mm; bench_paper penalty, seeds 1-4, lake ATE lower on all four
+  /// ATE within 4 mm; bench_paper penalty, seeds 1-4, lake ATE lower on all four
   /// (median 6.7 against 12.0 m), skidoo within 4 mm; baseline (no GNSS, chaotic: one
   /// parameter nudged moves an ATE by 2x) medians of lake's 9 seeds 12.9 against
   /// 15.0 m, either index ahead seed by seed (README). Rebuild: the naive kd-tree over
