@@ -16,9 +16,9 @@
 // The simulated scans are motion-distorted (the simulator's default) unless
 // --motion-distortion off; the mapper deskews them unless --deskew off. --config
 // gives the base MapperConfig of every run; --deskew and --map-index, when given,
-// override its values. Crispness is
-// measured on the map and on the scans stacked at the run's poses (one point in 4 of
-// every mapped scan, as the mapper used it: the same points for every run).
+// override its values. Crispness is measured on the map and on the scans stacked at
+// the run's poses (one point in 4 of every mapped scan, as the mapper used it: the
+// same points for every run).
 //
 // Outputs under --out: bench_paper.csv, bench_paper.md, <preset>/groundtruth.tum and,
 // per run, <preset>/<mode>/{trajectory.tum,scans.csv,summary.txt,map.pcd,errors.csv}
