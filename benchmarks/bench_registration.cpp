@@ -6,6 +6,8 @@
 //   bench_registration [--repeats 5] [--csv bench_registration.csv] [--data DIR]
 //                      [--threads N]   (PenaltyIterativeClosestPoint's thread count;
 //                                       0: OpenMP's default)
+//                      [--only TEXT]   (only the methods whose name contains TEXT, e.g.
+//                                       to profile one; the GICP ratio then needs GICP)
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/penalty_icp.h>
@@ -18,10 +20,12 @@
 #include <pcl/registration/icp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,6 +33,7 @@
 namespace {
 using PXYZ = pcl::PointXYZ;
 int g_threads = 0; ///< --threads
+std::string g_only; ///< --only
 using PN = pcl::PointNormal;
 using Clock = std::chrono::steady_clock;
 
@@ -91,6 +96,10 @@ measure(const std::string& pair,
   Result r;
   r.pair = pair;
   r.method = method;
+  if (method.find(g_only) == std::string::npos) {
+    r.median_ms = std::numeric_limits<double>::quiet_NaN(); // not run (--only)
+    return r;
+  }
   for (int i = 0; i < repeats; ++i) {
     const auto t0 = Clock::now();
     const auto [T, ok] = align();
@@ -197,9 +206,12 @@ main(int argc, char** argv)
       data = argv[i + 1];
     else if (a == "--threads")
       g_threads = std::max(0, std::atoi(argv[i + 1]));
+    else if (a == "--only")
+      g_only = argv[i + 1];
     else {
       std::fprintf(stderr,
-                   "usage: %s [--repeats N] [--csv FILE] [--data DIR] [--threads N]\n",
+                   "usage: %s [--repeats N] [--csv FILE] [--data DIR] [--threads N] "
+                   "[--only TEXT]\n",
                    argv[0]);
       return 1;
     }
@@ -319,6 +331,10 @@ main(int argc, char** argv)
                                    "err_deg",
                                    "converged",
                                    "speedup_vs_gicp"});
+  results.erase(std::remove_if(results.begin(),
+                               results.end(),
+                               [](const Result& r) { return std::isnan(r.median_ms); }),
+                results.end());
   for (const auto& r : results) {
     double g = gicp_ms;
     for (const auto& q : results)
