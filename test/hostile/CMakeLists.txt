@@ -28,3 +28,9 @@ endfunction()
 # One file of cases per class of input.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cases_files.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cases_cli.cmake)
+
+# make_inputs.sh deletes what it is given: it must refuse folders not its own.
+add_test(NAME hostile.make_inputs_refuses_foreign_folders
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/refuses_foreign_folders.sh ${PPI_HOSTILE_MAKE})
+set_tests_properties(hostile.make_inputs_refuses_foreign_folders PROPERTIES
+  TIMEOUT 60 LABELS hostile)

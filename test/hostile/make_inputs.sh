@@ -8,6 +8,16 @@ in=$1
 scratch=$2
 shared=${3:-}
 here=$(cd "$(dirname "$0")" && pwd)
+# Both folders are deleted and written anew: refuse any but the suite's own in a build
+# tree (IN_DIR = <build>/test/hostile/inputs, SCRATCH_DIR = <build>/test/hostile/out/<case>),
+# so that a mistyped call cannot delete, say, the shared data.
+root=$(dirname "$in")
+if [ "$(basename "$in")" != inputs ] || [ ! -f "$root/CTestTestfile.cmake" ] \
+  || [ "$(dirname "$scratch")" != "$root/out" ] || [ "$(basename "$scratch")" = out ]; then
+  echo "make_inputs.sh: refusing to delete '$in' and '$scratch': not the hostile" \
+    "suite's folders (<build>/test/hostile/inputs, <build>/test/hostile/out/<case>)" >&2
+  exit 2
+fi
 rm -rf "$scratch"
 mkdir -p "$scratch"
 sum=$(cat "$here"/make_inputs_*.sh | cksum)
