@@ -37,9 +37,10 @@ endif()
 
 # bench_paper: the paper's comparison as a table (simulate -> map -> eval).
 if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_eval AND TARGET pcl_penalty_icp_sim)
+  find_package(yaml-cpp REQUIRED) # whether --config sets map.epsilon
   add_executable(bench_paper bench_paper.cpp)
   target_link_libraries(bench_paper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::app
-    pcl_penalty_icp::eval pcl_penalty_icp::sim)
+    pcl_penalty_icp::eval pcl_penalty_icp::sim yaml-cpp)
   target_compile_options(bench_paper PRIVATE ${PPI_WARNINGS})
 endif()
 

@@ -16,7 +16,8 @@
 // The simulated scans are motion-distorted (the simulator's default) unless
 // --motion-distortion off; the mapper deskews them unless --deskew off. --config
 // gives the base MapperConfig of every run; --deskew and --map-index, when given,
-// override its values. Crispness is measured on the map and on the scans stacked at
+// override its values. skidoo maps at epsilon 0.10 m (the paper's, for memory) unless
+// --config sets map.epsilon. Crispness is measured on the map and on the scans stacked at
 // the run's poses (one point in 4 of every mapped scan, as the mapper used it: the
 // same points for every run).
 //
@@ -41,6 +42,8 @@
 #include <pcl_penalty_icp/sim/world.h>
 
 #include <pcl/console/print.h>
+
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -76,8 +79,9 @@ struct Options
   /// the config's (or the defaults) are used.
   std::optional<bool> deskew;
   std::optional<ppi::mapper::MapIndex> map_index;
-  /// YAML of MapperConfig keys: the base of every run (mode and skidoo's epsilon are
-  /// then set as usual), to compare configurations on one dataset.
+  /// YAML of MapperConfig keys: the base of every run (the mode is then set per run,
+  /// and skidoo's epsilon unless the file sets map.epsilon), to compare configurations
+  /// on one dataset.
   std::string config;
 };
 
@@ -258,9 +262,12 @@ main(int argc, char** argv)
     return 1;
   }
   ppi::mapper::MapperConfig base;
+  bool config_sets_epsilon = false; // else skidoo maps at the paper's 0.10 m
   if (!opt.config.empty()) {
     try {
       base = ppi::mapper::loadMapperConfigYaml(opt.config);
+      const YAML::Node map = YAML::LoadFile(opt.config)["map"];
+      config_sets_epsilon = map.IsMap() && map["epsilon"].IsDefined();
     } catch (const std::exception& e) {
       std::fprintf(
           stderr, "bench_paper: --config %s: %s\n", opt.config.c_str(), e.what());
@@ -311,14 +318,14 @@ main(int argc, char** argv)
       for (const auto& m : opt.modes) {
         ppi::mapper::MapperConfig c = base;
         c.mode = ppi::mapper::parseMapperMode(m);
-        if (preset == "skidoo")
+        if (preset == "skidoo" && !config_sets_epsilon)
           c.map.epsilon = 0.10; // the paper's value for the 2 km loop (memory)
         runs.emplace_back(ppi::mapper::toString(c.mode), c);
       }
       if (opt.no_rmax) {
         ppi::mapper::MapperConfig c = base;
         c.map.r_max = 0.0;
-        if (preset == "skidoo")
+        if (preset == "skidoo" && !config_sets_epsilon)
           c.map.epsilon = 0.10;
         runs.emplace_back("penalty-nocut", c);
       }
