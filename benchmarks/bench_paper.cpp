@@ -17,8 +17,8 @@
 // --motion-distortion off; the mapper deskews them unless --deskew off. --config
 // gives the base MapperConfig of every run; --deskew and --map-index, when given,
 // override its values. skidoo maps at epsilon 0.10 m (the paper's, for memory) unless
-// --config sets map.epsilon. Crispness is measured on the map and on the scans stacked at
-// the run's poses (one point in 4 of every mapped scan, as the mapper used it: the
+// --config sets map.epsilon. Crispness is measured on the map and on the scans stacked
+// at the run's poses (one point in 4 of every mapped scan, as the mapper used it: the
 // same points for every run).
 //
 // Outputs under --out: bench_paper.csv, bench_paper.md, <preset>/groundtruth.tum and,
@@ -355,8 +355,11 @@ main(int argc, char** argv)
         row.bytes_per_point = summary.bytes_per_point;
         evaluate(run_dir, gt, dataset->sensor(), simulation.world(), opt.samples, row);
         row.map_points = summary.map_points;
-        row.stacked_thickness
-            = ppi::eval::meanPlaneThickness(stack.cloud(), 0.3, opt.samples);
+        // At the poses written at the end (trajectory.tum), which the ATE judges too.
+        row.stacked_thickness = ppi::eval::meanPlaneThickness(
+            stack.cloud(ppi::io::readTum(run_dir + "/trajectory.tum")),
+            0.3,
+            opt.samples);
         rows.push_back(row);
       }
     }

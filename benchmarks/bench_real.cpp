@@ -85,11 +85,13 @@ mapAndJudge(const ppi::io::Dataset& dataset,
             const std::string& run_dir,
             std::size_t max_scans,
             std::size_t samples,
-            ppi::mapper::MapIndex map_index)
+            ppi::mapper::MapIndex map_index,
+            ppi::mapper::OutputDrift output_drift)
 {
   ppi::mapper::MapperConfig config;
   config.mode = ppi::mapper::parseMapperMode(mode);
   config.map_index.type = map_index;
+  config.prior.output_drift = output_drift;
   ppi::mapper::RunOptions ro;
   ro.max_scans = max_scans;
   ro.write_map = false;
@@ -143,8 +145,16 @@ main(int argc, char** argv)
   app.add_option("--map-index", map_index, "incremental or rebuild")
       ->check(CLI::IsMember({"incremental", "rebuild"}))
       ->capture_default_str();
+  std::string output_drift
+      = ppi::mapper::toString(ppi::mapper::MapperConfig().prior.output_drift);
+  app.add_option("--output-drift",
+                 output_drift,
+                 "prior.output_drift of the penalty modes: none, filtered or smoothed")
+      ->check(CLI::IsMember({"none", "filtered", "smoothed"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   const auto index = ppi::mapper::parseMapIndex(map_index);
+  const auto drift = ppi::mapper::parseOutputDrift(output_drift);
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path tmp
@@ -195,8 +205,15 @@ main(int argc, char** argv)
         std::printf("[nuscenes] %s %s\n", grade.c_str(), mode.c_str());
         std::fflush(stdout);
         const std::string run = nusc + "/" + grade + "_" + mode;
-        Row r = mapAndJudge(
-            *ds, ds->groundTruth(), *stacked, mode, run, max_scans, samples, index);
+        Row r = mapAndJudge(*ds,
+                            ds->groundTruth(),
+                            *stacked,
+                            mode,
+                            run,
+                            max_scans,
+                            samples,
+                            index,
+                            drift);
         r.sequence = "nuscenes";
         r.grade = grade;
         rows.push_back(r);
@@ -211,7 +228,8 @@ main(int argc, char** argv)
       const auto ds = ppi::io::openDataset(k360);
       const bench_real::StackedScans ks(*ds, kStride, kMinRange, kMaxRange, max_scans);
       const std::string run = root + "/real_kitti360/baseline";
-      Row r = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, index);
+      Row r
+          = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, index, drift);
       r.sequence = "kitti360";
       r.grade = "-";
       rows.push_back(r);

@@ -20,8 +20,8 @@
 #include <pcl/registration/icp.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -32,7 +32,7 @@
 
 namespace {
 using PXYZ = pcl::PointXYZ;
-int g_threads = 0; ///< --threads
+int g_threads = 0;  ///< --threads
 std::string g_only; ///< --only
 using PN = pcl::PointNormal;
 using Clock = std::chrono::steady_clock;

@@ -7,6 +7,7 @@ add_library(pcl_penalty_icp_mapper
   prior.cpp
   heading_offset.cpp
   pose_filter.cpp
+  drift_smoother.cpp
   mahalanobis_gate.cpp
   map_anchor.cpp
   scan_filter.cpp
@@ -24,6 +25,7 @@ add_library(pcl_penalty_icp_mapper
   mapper_deskew.cpp
   scan_stack.cpp
   mapper.cpp
+  mapper_enu_outputs.cpp
   mapper_outputs.cpp
   output_folder.cpp
   run_mapper.cpp

@@ -49,6 +49,8 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
                    : nullptr)
 , icp_(std::make_unique<Icp>())
 , anchor_(config_.mode == MapperMode::Prior ? 0.0 : config_.prior.map_anchor_distance)
+, output_drift_(modeRow(config_.mode).drift_output ? config_.prior.output_drift
+                                                   : OutputDrift::None)
 {
   const IcpConfig& icp = config_.icp;
   icp_->setMaximumIterations(icp.max_iterations);
@@ -316,6 +318,15 @@ Mapper::process(const io::Frame& frame)
     moveMapFrame(anchor_.estimate(offset_before), prior);
   }
   prior_.update(frame_map, prior, T, registered);
+  if (output_drift_ != OutputDrift::None) {
+    // o + b after this scan's measurements (invariant under moveMapFrame: o += delta,
+    // b -= delta), b's covariance then and after the prediction (drift_smoother.h).
+    const PoseFilter& f = prior_.filter();
+    drift_.push_back({map_offset_ + f.mapOffset(),
+                      f.covariance().block<3, 3>(6, 6),
+                      prior_.predictedFilter().covariance().block<3, 3>(6, 6)});
+    first_point_.push_back(map_->size());
+  }
   if (!trajectory_.empty())
     anchor_.travel(
         (trajectory_.back().pose.translation() - map_offset_ - T.translation()).norm());
@@ -336,30 +347,6 @@ Mapper::process(const io::Frame& frame)
   last_stamp_ = frame.stamp;
   reports_.push_back(report);
   return report;
-}
-
-pcl::PointCloud<pcl::PointNormal>::Ptr
-Mapper::mapCloud() const
-{
-  auto cloud = map_->pointsWithNormals();
-  if (!map_offset_.isZero(0.0))
-    pcl::transformPointCloudWithNormals(
-        *cloud,
-        *cloud,
-        Eigen::Affine3f(Eigen::Translation3f(map_offset_.cast<float>())));
-  return cloud;
-}
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr
-Mapper::mapPoints() const
-{
-  auto cloud = map_->points();
-  if (!map_offset_.isZero(0.0))
-    pcl::transformPointCloud(
-        *cloud,
-        *cloud,
-        Eigen::Affine3f(Eigen::Translation3f(map_offset_.cast<float>())));
-  return cloud;
 }
 
 } // namespace mapper

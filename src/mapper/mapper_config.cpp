@@ -76,6 +76,33 @@ toString(MapIndex index)
   return index == MapIndex::Rebuild ? "rebuild" : "incremental";
 }
 
+OutputDrift
+parseOutputDrift(const std::string& name)
+{
+  const std::string n = lower(name);
+  if (n == "none")
+    return OutputDrift::None;
+  if (n == "filtered")
+    return OutputDrift::Filtered;
+  if (n == "smoothed")
+    return OutputDrift::Smoothed;
+  throw std::invalid_argument("unknown output drift '" + name
+                              + "' (none, filtered, smoothed)");
+}
+
+std::string
+toString(OutputDrift drift)
+{
+  switch (drift) {
+  case OutputDrift::Filtered:
+    return "filtered";
+  case OutputDrift::Smoothed:
+    return "smoothed";
+  default:
+    return "none";
+  }
+}
+
 MapperMode
 parseMapperMode(const std::string& name)
 {

@@ -158,6 +158,11 @@ fieldList()
         value([](auto& c) -> auto& { return c.prior.registration_rotation_sigma; }));
     add("prior.map_anchor_distance",
         value([](auto& c) -> auto& { return c.prior.map_anchor_distance; }));
+    add("prior.output_drift",
+        named(
+            [](auto& c) -> auto& { return c.prior.output_drift; },
+            parseOutputDrift,
+            [](OutputDrift v) { return toString(v); }));
     add("gate.sigmas", value([](auto& c) -> auto& { return c.gate.sigmas; }));
     add("gate.evidence", value([](auto& c) -> auto& { return c.gate.evidence; }));
     add("penalties.attitude.gravity_arm",

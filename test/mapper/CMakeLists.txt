@@ -19,8 +19,10 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     test_scan_filter.cpp
     test_prior.cpp
     test_pose_filter.cpp
+    test_drift_smoother.cpp
     test_map_anchor.cpp
     test_mapper_fallbacks.cpp
+    test_mapper_drift_outputs.cpp
     test_real_data.cpp)
   # Motion compensation: a simulated sweep, the IMU rate, a real KITTI-360 sweep.
   ppi_add_test(test_deskew test_deskew.cpp LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim)

@@ -69,7 +69,8 @@ mapBaseline(const io::NativeDataset& ds,
     stack.add(mapper);
     r.deskewed += rep.deskew.rfind("point-time", 0) == 0;
   }
-  r.plane_sigma = eval::meanPlaneThickness(stack.cloud(), 0.3, 20000);
+  r.plane_sigma
+      = eval::meanPlaneThickness(stack.cloud(mapper.trajectory()), 0.3, 20000);
   r.rpe10 = eval::relativePoseError(mapper.trajectory(), ds.groundTruth(), 10.0)
                 .rmse_translation;
   return r;

@@ -19,6 +19,7 @@
 #include <pcl_penalty_icp/io/frame.h>
 #include <pcl_penalty_icp/io/trajectory_io.h>
 #include <pcl_penalty_icp/mapper/cut_map.h>
+#include <pcl_penalty_icp/mapper/drift_smoother.h>
 #include <pcl_penalty_icp/mapper/incremental_cut_map.h>
 #include <pcl_penalty_icp/mapper/local_map.h>
 #include <pcl_penalty_icp/mapper/map_anchor.h>
@@ -94,11 +95,16 @@ public:
    * In Prior mode every scan is inserted at the prior pose. */
   ScanReport process(const io::Frame& frame);
 
-  /** \brief Poses of the scans in ENU (the map frame moved by mapOffset()). */
-  const std::vector<io::StampedPose>&
-  trajectory() const
+  /** \brief Poses of the scans in ENU: the map frame moved by mapOffset(), and with
+   * PriorConfig::output_drift each pose by the filter's (filtered or smoothed)
+   * estimate of the map's drift at that scan. A smoothed trajectory is computed again
+   * (O(poses)) when a pose was added since the last call. */
+  const std::vector<io::StampedPose>& trajectory() const;
+  /** \brief trajectory().size(), without computing a smoothed trajectory. */
+  std::size_t
+  poseCount() const
   {
-    return trajectory_;
+    return trajectory_.size();
   }
   const std::vector<ScanReport>&
   reports() const
@@ -231,7 +237,18 @@ private:
   std::unique_ptr<Icp> icp_;
   MapAnchor anchor_;
   Eigen::Vector3d map_offset_ = Eigen::Vector3d::Zero();
-  std::vector<io::StampedPose> trajectory_; ///< ENU
+  std::vector<io::StampedPose> trajectory_; ///< ENU by the map frame's offset only
+  /// The outputs' drift correction (PriorConfig::output_drift), per pose: the filter's
+  /// offset of the map frame in ENU and the map size before the scan's insertion.
+  OutputDrift output_drift_ = OutputDrift::None;
+  std::vector<DriftEstimate> drift_;
+  std::vector<std::size_t> first_point_;
+  mutable std::vector<io::StampedPose> output_trajectory_; ///< trajectory() with drift
+  mutable std::size_t output_poses_ = 0; ///< poses output_trajectory_ was made for
+  /// Per pose, what the outputs add to a map-frame position (o, or o + b).
+  std::vector<Eigen::Vector3d> outputOffsets() const;
+  /// Moves map points (in id order) into ENU by their scan's output offset.
+  template <typename Cloud> void toEnu(Cloud& cloud) const;
   std::vector<ScanReport> reports_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr last_scan_{new pcl::PointCloud<pcl::PointXYZ>};
   bool have_stamp_ = false;

@@ -40,6 +40,24 @@ enum class MapIndex {
 MapIndex parseMapIndex(const std::string& name);
 std::string toString(MapIndex index);
 
+/** \brief Where the outputs (trajectory, map) of the modes with registrations and
+ * fixes (penalty-gnss, penalty) lie in ENU. The registration always runs in the map
+ * frame; only the outputs differ. */
+enum class OutputDrift {
+  /// The map frame moved by the map anchor's offset (Mapper::mapOffset()): the map as
+  /// the registrations built it, crisp, drifting from ENU as they drift.
+  None,
+  /// Each scan (pose and the map points it inserted) moved by the filter's estimate of
+  /// the map's drift b at that scan (p_enu = p_map + o + b): what an online user gets.
+  Filtered,
+  /// As Filtered with b smoothed over the whole run (drift_smoother.h, S1-S2).
+  Smoothed
+};
+
+/** \brief "none", "filtered" or "smoothed"; throws std::invalid_argument otherwise. */
+OutputDrift parseOutputDrift(const std::string& name);
+std::string toString(OutputDrift drift);
+
 /** \brief "prior", "baseline", "penalty-gnss", "penalty" (case-insensitive); throws
  * std::invalid_argument naming the accepted names otherwise. */
 MapperMode parseMapperMode(const std::string& name);
@@ -222,6 +240,12 @@ struct PriorConfig
   /// outweigh it (one RTK fix at once). The window must stay short compared with the
   /// distance over which ICP drifts by a GNSS sigma (the shift is rigid).
   double map_anchor_distance = 50.0;
+  /// The outputs' drift correction (penalty-gnss, penalty; the other modes ignore it).
+  /// Not the default: on the real nuScenes keyframes it brings the RTK penalty ATE
+  /// from 0.205 to 0.038 m but stacks the scans at 1.94 instead of 1.28 cm (the
+  /// correction is a translation; the registrations' attitude drift stays), so the
+  /// map would no longer be as crisp as ICP's (README, "Drift-corrected outputs").
+  OutputDrift output_drift = OutputDrift::None;
 
   /** \brief Throws std::invalid_argument naming the first bad key (`prior.*`). */
   void validate() const;

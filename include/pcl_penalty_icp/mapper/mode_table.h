@@ -18,15 +18,18 @@ struct ModeRow
   bool gnss_penalty;     ///< the gated fix is an ICP penalty (eq. 4)
   bool attitude_penalty; ///< plus the two IMU attitude points (needs gnss_penalty)
   bool map_offset_state; ///< the filter estimates the map's offset b (registrations)
+  /// PriorConfig::output_drift applies: registrations and fixes both move the filter,
+  /// so b is the registrations' drift from the fixes
+  bool drift_output;
 };
 
 /** \brief The table (one row per MapperMode, in enum order). */
 inline constexpr ModeRow kModeTable[] = {
-    // mode                  reg    gnss   pen    att    offset
-    {MapperMode::Prior, false, true, false, false, false},
-    {MapperMode::Baseline, true, false, false, false, true},
-    {MapperMode::PenaltyGnss, true, true, true, false, true},
-    {MapperMode::Penalty, true, true, true, true, true},
+    // mode                  reg    gnss   pen    att    offset drift
+    {MapperMode::Prior, false, true, false, false, false, false},
+    {MapperMode::Baseline, true, false, false, false, true, false},
+    {MapperMode::PenaltyGnss, true, true, true, false, true, true},
+    {MapperMode::Penalty, true, true, true, true, true, true},
 };
 
 /** \brief The row of `mode`. */

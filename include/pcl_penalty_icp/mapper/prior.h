@@ -133,6 +133,12 @@ public:
   {
     return filter_;
   }
+  /** \brief The filter after this scan's prediction, before its measurements. */
+  const PoseFilter&
+  predictedFilter() const
+  {
+    return predicted_;
+  }
 
 private:
   /** \brief rad: how far the map's heading may be from the GNSS frame's. */

@@ -1,0 +1,81 @@
+// The mapper's outputs in ENU: the trajectory and the map, moved from the map frame by
+// the map anchor's offset, and with PriorConfig::output_drift scan by scan by the
+// filter's estimate of the map's drift (the same offset for a scan's pose and for the
+// map points it inserted, so the two outputs agree).
+#include <pcl_penalty_icp/mapper/mapper.h>
+
+#include <pcl/common/transforms.h>
+
+namespace pcl_penalty_icp {
+namespace mapper {
+
+std::vector<Eigen::Vector3d>
+Mapper::outputOffsets() const
+{
+  if (output_drift_ == OutputDrift::Smoothed)
+    return smoothDrift(drift_);
+  std::vector<Eigen::Vector3d> o;
+  o.reserve(drift_.size());
+  for (const DriftEstimate& d : drift_)
+    o.push_back(d.offset);
+  return o;
+}
+
+const std::vector<io::StampedPose>&
+Mapper::trajectory() const
+{
+  if (output_drift_ == OutputDrift::None)
+    return trajectory_;
+  if (output_poses_ != trajectory_.size()
+      || output_trajectory_.size() != output_poses_) {
+    const std::vector<Eigen::Vector3d> o = outputOffsets();
+    output_trajectory_ = trajectory_;
+    // trajectory_ holds T_map + the anchor's offset (both move together): replace
+    // that offset by the scan's.
+    for (std::size_t k = 0; k < output_trajectory_.size() && k < o.size(); ++k)
+      output_trajectory_[k].pose.translation() += o[k] - map_offset_;
+    output_poses_ = trajectory_.size();
+  }
+  return output_trajectory_;
+}
+
+template <typename Cloud>
+void
+Mapper::toEnu(Cloud& cloud) const
+{
+  if (output_drift_ == OutputDrift::None) {
+    const Eigen::Vector3f o = map_offset_.cast<float>();
+    if (!o.isZero(0.0f))
+      for (auto& p : cloud)
+        p.getVector3fMap() += o;
+    return;
+  }
+  // Map points are numbered in insertion order: scan k inserted
+  // [first_point_[k], first_point_[k + 1]).
+  const std::vector<Eigen::Vector3d> o = outputOffsets();
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    while (k + 1 < first_point_.size() && first_point_[k + 1] <= i)
+      ++k;
+    cloud[i].getVector3fMap() += (k < o.size() ? o[k] : map_offset_).cast<float>();
+  }
+}
+
+pcl::PointCloud<pcl::PointNormal>::Ptr
+Mapper::mapCloud() const
+{
+  auto cloud = map_->pointsWithNormals(); // a translation leaves the normals
+  toEnu(*cloud);
+  return cloud;
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+Mapper::mapPoints() const
+{
+  auto cloud = map_->points();
+  toEnu(*cloud);
+  return cloud;
+}
+
+} // namespace mapper
+} // namespace pcl_penalty_icp
