@@ -18,8 +18,9 @@
 // gives the base MapperConfig of every run; --deskew and --map-index, when given,
 // override its values. skidoo maps at epsilon 0.10 m (the paper's, for memory) unless
 // --config sets map.epsilon. Crispness is measured on the map and on the scans stacked
-// at the run's poses (one point in 4 of every mapped scan, as the mapper used it: the
-// same points for every run).
+// at the run's final poses, trajectory.tum, as the ATE (one point in 4 of every mapped
+// scan, as the mapper used it: the same points for every run; until 041d1cb each scan
+// was stacked at its pose when mapped, before the map anchor's later moves).
 //
 // Outputs under --out: bench_paper.csv, bench_paper.md, <preset>/groundtruth.tum and,
 // per run, <preset>/<mode>/{trajectory.tum,scans.csv,summary.txt,map.pcd,errors.csv}
@@ -401,8 +402,8 @@ main(int argc, char** argv)
      << ppi::mapper::toString(base.map_index.type)
      << "), the four mapper configurations. ATE/RPE/loop gap in m against the "
         "simulator's ground truth; crispness on the map and on the scans stacked at "
-        "the run's poses (stacked: one point in 4 of every scan, the same points for "
-        "every run) (radius 0.3 m, lower is crisper); "
+        "the run's final poses, trajectory.tum (stacked: one point in 4 of every scan, "
+        "the same points for every run) (radius 0.3 m, lower is crisper); "
         "surface: distance of map points to the true world surface.\n\n"
      << "| preset | mode | ATE m | ATE aligned m | RPE/10 m | RPE/100 m | loop gap m | "
         "pitch RMS deg | pitch RMS open deg | entropy | thickness cm | stacked cm | "
