@@ -92,6 +92,7 @@ foreach(c
     "list_value|list_value.yaml: bad value for 'map.epsilon'"
     "twice|twice.yaml: mapper config key 'map.epsilon' is given twice"
     "kernel_unknown|kernel_unknown.yaml: bad value for 'icp.robust_kernel.type'"
+    "output_drift_unknown|output_drift_unknown.yaml: bad value for 'prior.output_drift': unknown output drift 'rtk'"
     "mode_unknown|mode_unknown.yaml: bad value for 'mode'"
     "min_above_max|min_above_max.yaml: MapperConfig: scan.min_range must be"
     "empty|empty.yaml: mapper config is empty"

@@ -9,6 +9,7 @@ mkdir -p "$d"
 # moved (former flat) keys, sections that are not mappings, empty and not YAML at all.
 printf 'map:\n  gaussian_k: 100000000\n' > "$d/gaussian_k_huge.yaml"
 printf 'map:\n  epsilon: five centimetres\n' > "$d/epsilon_text.yaml"
+printf 'prior: {output_drift: rtk}\n' > "$d/output_drift_unknown.yaml"
 printf 'map:\n  epsilon: .nan\n' > "$d/epsilon_nan.yaml"
 printf 'map:\n  r_max: .inf\n' > "$d/r_max_inf.yaml"
 printf 'scan:\n  voxel_leaf: -0.5\n' > "$d/voxel_negative.yaml"
