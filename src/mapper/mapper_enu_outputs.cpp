@@ -26,6 +26,17 @@ Mapper::trajectory() const
 {
   if (output_drift_ == OutputDrift::None)
     return trajectory_;
+  if (output_drift_ == OutputDrift::Filtered) {
+    // A scan's filtered offset never changes: only the poses added since are moved
+    // (callers such as bench_mapper read the trajectory after every scan).
+    for (std::size_t k = output_trajectory_.size();
+         k < trajectory_.size() && k < drift_.size();
+         ++k) {
+      output_trajectory_.push_back(trajectory_[k]);
+      output_trajectory_.back().pose.translation() += drift_[k].offset - map_offset_;
+    }
+    return output_trajectory_;
+  }
   if (output_poses_ != trajectory_.size()
       || output_trajectory_.size() != output_poses_) {
     const std::vector<Eigen::Vector3d> o = outputOffsets();

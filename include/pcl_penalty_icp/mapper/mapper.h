@@ -98,7 +98,8 @@ public:
   /** \brief Poses of the scans in ENU: the map frame moved by mapOffset(), and with
    * PriorConfig::output_drift each pose by the filter's (filtered or smoothed)
    * estimate of the map's drift at that scan. A smoothed trajectory is computed again
-   * (O(poses)) when a pose was added since the last call. */
+   * (O(poses)) when a pose was added since the last call; a filtered one only gains
+   * the new poses. */
   const std::vector<io::StampedPose>& trajectory() const;
   /** \brief trajectory().size(), without computing a smoothed trajectory. */
   std::size_t
