@@ -7,6 +7,7 @@ add_library(pcl_penalty_icp_mapper
   prior.cpp
   heading_offset.cpp
   pose_filter.cpp
+  accel_noise_estimator.cpp
   drift_smoother.cpp
   mahalanobis_gate.cpp
   map_anchor.cpp

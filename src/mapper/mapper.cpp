@@ -216,6 +216,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   std::string why;
   if (!prior_.acceptsRegistration(prior, T, C_rotation_, C_position_, &why))
     return fail("registration " + why);
+  prior_.learnMotionNoise(T, C_position_);
   // Not converged within the iteration budget is accepted when the last step is small.
   if (!icp_->hasConverged() && !trace.empty()
       && (trace.back().step_motion > 10.0 * config_.icp.translation_epsilon
@@ -277,6 +278,7 @@ Mapper::process(const io::Frame& frame)
     prior_.reapplyFix(prior); // the fix moved with the map frame
   }
   report.translation_source = prior.translation_source;
+  report.accel_sigma = prior_.accelSigma();
   report.rotation_source = prior.rotation_source;
   report.time_predict_ms = msSince(t0);
 

@@ -144,6 +144,8 @@ fieldList()
         value([](auto& c) -> auto& { return c.prior.heading_offset_walk; }));
     add("prior.accel_sigma",
         value([](auto& c) -> auto& { return c.prior.accel_sigma; }));
+    add("prior.accel_sigma_min",
+        value([](auto& c) -> auto& { return c.prior.accel_sigma_min; }));
     add("prior.initial_velocity_sigma",
         value([](auto& c) -> auto& { return c.prior.initial_velocity_sigma; }));
     add("prior.map_drift_sigma",

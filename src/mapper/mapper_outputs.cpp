@@ -80,7 +80,8 @@ scansCsv(const Mapper& mapper)
                       "time_update_ms",  "time_total_ms",
                       "cpu_ms",          "fallback",
                       "skipped",         "translation_source",
-                      "rotation_source", "reason"});
+                      "rotation_source", "accel_sigma",
+                      "reason"});
   for (const ScanReport& r : mapper.reports())
     table.row() << r.index << io::CsvTable::digits(r.stamp, 15) << r.points_in_scan
                 << r.points_in_cut_map << r.map_size << r.points_inserted
@@ -88,7 +89,7 @@ scansCsv(const Mapper& mapper)
                 << r.penalties << r.cut_map_rebuilt << r.time_predict_ms
                 << r.time_register_ms << r.time_update_ms << totalMs(r) << r.cpu_ms
                 << r.fallback << r.skipped << r.translation_source << r.rotation_source
-                << r.fallback_reason;
+                << r.accel_sigma << r.fallback_reason;
   return table.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -49,6 +50,7 @@ PoseFilter::initialise(const Eigen::Vector3d& p, const Eigen::Matrix3d& P_first)
     P_.block<3, 3>(0, 0) = P_first;
   const double sv = noise_.initial_velocity_sigma;
   P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
+  P_bound_ = P_;
   initialised_ = true;
   predicted_since_start_ = false;
   velocity_measured_ = false;
@@ -65,6 +67,7 @@ PoseFilter::predict(double dt, const Eigen::Matrix3d& R_turn, double heading_sig
     G.block<3, 3>(3, 3) = R_turn;
     x_ = G * x_;
     P_ = G * P_ * G.transpose();
+    P_bound_ = G * P_bound_ * G.transpose();
   }
   // F1: p += v dt.
   predicted_since_start_ = true;
@@ -72,30 +75,35 @@ PoseFilter::predict(double dt, const Eigen::Matrix3d& R_turn, double heading_sig
   x_.segment<3>(0) += travel;
   Matrix9d F = Matrix9d::Identity();
   F.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
-  P_ = F * P_ * F.transpose();
-  // F2: white acceleration on (p, v); a random walk of b with the distance.
-  const double q = noise_.accel_sigma * noise_.accel_sigma;
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  P_.block<3, 3>(0, 0) += q * dt * dt * dt * dt / 4.0 * I;
-  P_.block<3, 3>(0, 3) += q * dt * dt * dt / 2.0 * I;
-  P_.block<3, 3>(3, 0) += q * dt * dt * dt / 2.0 * I;
-  P_.block<3, 3>(3, 3) += q * dt * dt * I;
-  if (has_offset_state_) {
-    const double d = travel.norm();
-    const double h = std::isfinite(heading_sigma) ? heading_sigma * d : 0.0;
-    P_.block<3, 3>(6, 6)
-        += (noise_.map_drift_sigma * noise_.map_drift_sigma * d + h * h) * I;
-  }
+  const double d = travel.norm();
+  const double h = std::isfinite(heading_sigma) ? heading_sigma * d : 0.0;
+  // F2: white acceleration on (p, v); a random walk of b with the distance. P_bound_
+  // takes the same steps with the acceleration's bound.
+  const auto propagate = [&](Matrix9d& P, double accel_sigma) {
+    P = F * P * F.transpose();
+    const double q = accel_sigma * accel_sigma;
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    P.block<3, 3>(0, 0) += q * dt * dt * dt * dt / 4.0 * I;
+    P.block<3, 3>(0, 3) += q * dt * dt * dt / 2.0 * I;
+    P.block<3, 3>(3, 0) += q * dt * dt * dt / 2.0 * I;
+    P.block<3, 3>(3, 3) += q * dt * dt * I;
+    if (has_offset_state_)
+      P.block<3, 3>(6, 6)
+          += (noise_.map_drift_sigma * noise_.map_drift_sigma * d + h * h) * I;
+  };
+  propagate(P_, noise_.accel_sigma);
+  propagate(P_bound_, std::max(noise_.accel_sigma, noise_.accel_sigma_bound));
 }
 
 Innovation
 PoseFilter::innovation(const H39& H,
                        const Eigen::Vector3d& z,
-                       const Eigen::Matrix3d& R) const
+                       const Eigen::Matrix3d& R,
+                       const Matrix9d& P) const
 {
   Innovation out;
   out.nu = z - H * x_;
-  out.S = H * P_ * H.transpose() + R;
+  out.S = H * P * H.transpose() + R;
   const Eigen::LLT<Eigen::Matrix3d> llt(out.S);
   if (!out.nu.allFinite() || llt.info() != Eigen::Success)
     out.mahalanobis_squared = std::numeric_limits<double>::infinity();
@@ -107,18 +115,29 @@ PoseFilter::innovation(const H39& H,
 bool
 PoseFilter::update(const H39& H, const Eigen::Vector3d& z, const Eigen::Matrix3d& R)
 {
-  const Innovation in = innovation(H, z, R);
+  const Innovation in = innovation(H, z, R, P_);
   if (!std::isfinite(in.mahalanobis_squared))
     return false;
-  // F5, Joseph form (stays symmetric positive semi-definite).
-  const Eigen::Matrix<double, 9, 3> PHt = P_ * H.transpose();
-  const Eigen::Matrix<double, 9, 3> K
-      = Eigen::LLT<Eigen::Matrix3d>(in.S).solve(PHt.transpose()).transpose();
+  // F5, Joseph form (stays symmetric positive semi-definite); P_bound_ with its own
+  // gain (its state would be x_ had the filter predicted with the bound).
+  const auto gain = [&](const Matrix9d& P, const Eigen::Matrix3d& S) {
+    const Eigen::Matrix<double, 9, 3> PHt = P * H.transpose();
+    return Eigen::Matrix<double, 9, 3>(
+        Eigen::LLT<Eigen::Matrix3d>(S).solve(PHt.transpose()).transpose());
+  };
+  const auto joseph = [&](Matrix9d& P, const Eigen::Matrix<double, 9, 3>& K) {
+    const Matrix9d IKH = Matrix9d::Identity() - K * H;
+    P = IKH * P * IKH.transpose() + K * R * K.transpose();
+    P = 0.5 * (P + P.transpose()).eval();
+  };
+  const Eigen::Matrix<double, 9, 3> K = gain(P_, in.S);
   x_ += K * in.nu;
   velocity_measured_ = velocity_measured_ || predicted_since_start_;
-  const Matrix9d IKH = Matrix9d::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  const Eigen::Matrix3d S_bound = H * P_bound_ * H.transpose() + R;
+  const Eigen::LLT<Eigen::Matrix3d> llt_bound(S_bound);
+  if (llt_bound.info() == Eigen::Success)
+    joseph(P_bound_, gain(P_bound_, S_bound));
+  joseph(P_, K);
   return true;
 }
 
@@ -127,14 +146,21 @@ PoseFilter::gnssInnovation(const Eigen::Vector3d& antenna,
                            const Eigen::Matrix3d& R,
                            const Eigen::Vector3d& lever_map) const
 {
-  return innovation(gnssRows(has_offset_state_), antenna - lever_map, R);
+  return innovation(gnssRows(has_offset_state_), antenna - lever_map, R, P_);
 }
 
 Innovation
 PoseFilter::registrationInnovation(const Eigen::Vector3d& p,
                                    const Eigen::Matrix3d& R) const
 {
-  return innovation(registrationRows(), p, R);
+  return innovation(registrationRows(), p, R, P_);
+}
+
+Innovation
+PoseFilter::registrationGateInnovation(const Eigen::Vector3d& p,
+                                       const Eigen::Matrix3d& R) const
+{
+  return innovation(registrationRows(), p, R, P_bound_);
 }
 
 bool
@@ -155,8 +181,9 @@ void
 PoseFilter::acceptJump(const Eigen::Vector3d& nu)
 {
   const int block = has_offset_state_ ? 6 : 0;
-  P_.block<3, 3>(block, block)
-      += nu * nu.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d jump = nu * nu.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
+  P_.block<3, 3>(block, block) += jump;
+  P_bound_.block<3, 3>(block, block) += jump;
 }
 
 void
@@ -170,12 +197,14 @@ void
 PoseFilter::forgetVelocity()
 {
   x_.segment<3>(3).setZero();
-  P_.block<3, 6>(3, 0).setZero();
-  P_.block<6, 3>(0, 3).setZero();
-  P_.block<3, 3>(6, 3).setZero();
-  P_.block<3, 3>(3, 6).setZero();
   const double sv = noise_.initial_velocity_sigma;
-  P_.block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
+  for (Matrix9d* P : {&P_, &P_bound_}) {
+    P->block<3, 6>(3, 0).setZero();
+    P->block<6, 3>(0, 3).setZero();
+    P->block<3, 3>(6, 3).setZero();
+    P->block<3, 3>(3, 6).setZero();
+    P->block<3, 3>(3, 3) = sv * sv * Eigen::Matrix3d::Identity();
+  }
   predicted_since_start_ = false;
   velocity_measured_ = false;
 }

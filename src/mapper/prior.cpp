@@ -31,6 +31,7 @@ filterNoise(const PriorConfig& c, MapperMode mode)
 {
   PoseFilterNoise n;
   n.accel_sigma = c.accel_sigma;
+  n.accel_sigma_bound = c.accel_sigma;
   n.initial_velocity_sigma = c.initial_velocity_sigma;
   // Without registrations nothing tells the map's offset from the position.
   n.map_drift_sigma = modeRow(mode).map_offset_state ? c.map_drift_sigma : 0.0;
@@ -54,6 +55,7 @@ Prior::Prior(const PriorConfig& config,
 , filter_(filterNoise(config, mode))
 , predicted_(filter_)
 , gate_(gate.sigmas, gate.evidence)
+, accel_(config.accel_sigma_min, config.accel_sigma)
 {}
 
 Eigen::Quaterniond
@@ -98,6 +100,11 @@ Prior::predict(const io::Frame& frame)
   }
 
   // Position: the filter's prediction (F1, F2), then the fix through the gate (F3).
+  // Registering modes predict with the acceleration noise their registrations show
+  // (F6); prior mode with the configured bound.
+  if (row_.registration)
+    filter_.setAccelSigma(accel_.sigma());
+  predict_dt_ = dt;
   if (filter_.initialised())
     filter_.predict(dt,
                     frames_ > 0 ? Eigen::Matrix3d(R * last_pose_.linear().transpose())
@@ -201,7 +208,12 @@ Prior::acceptsRegistration(const PriorEstimate& prior,
   // tentative): a registration that keeps to the map while the fix disagrees with it
   // is what b is for, not an outlier.
   const PoseFilter& reference = row_.registration ? predicted_ : filter_;
-  const Innovation pos = reference.registrationInnovation(T.translation(), C_position);
+  // Against the prediction as wide as the platform's configured acceleration allows
+  // (P_bound: F2 with prior.accel_sigma, not the learnt F6 value): a registration is a
+  // precise measurement of the platform's own motion, refused only when no manoeuvre
+  // explains it.
+  const Innovation pos
+      = reference.registrationGateInnovation(T.translation(), C_position);
   const Eigen::AngleAxisd aa(T.linear() * prior.T_map_scan.linear().transpose());
   const Eigen::Vector3d r = aa.angle() * aa.axis();
   const double s2 = prior.rotation_sigma * prior.rotation_sigma;
@@ -220,6 +232,21 @@ Prior::acceptsRegistration(const PriorEstimate& prior,
     *why = os.str();
   }
   return ok;
+}
+
+void
+Prior::learnMotionNoise(const Eigen::Isometry3d& T, const Eigen::Matrix3d& C_position)
+{
+  // Against the prediction before the fix, as the gate judges it; not while the
+  // velocity is unknown (the prediction's error is then the velocity's, not an
+  // acceleration).
+  if (!row_.registration || frames_ == 0 || !predicted_.initialised()
+      || !predicted_.velocityKnown())
+    return;
+  accel_.add(predicted_.registrationInnovation(T.translation(), C_position),
+             C_position,
+             predict_dt_,
+             predicted_.accelSigma());
 }
 
 void

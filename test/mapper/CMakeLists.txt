@@ -19,6 +19,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     test_scan_filter.cpp
     test_prior.cpp
     test_pose_filter.cpp
+    test_accel_noise_estimator.cpp
     test_drift_smoother.cpp
     test_map_anchor.cpp
     test_mapper_fallbacks.cpp

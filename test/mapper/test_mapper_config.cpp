@@ -286,8 +286,8 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
   c.icp.information.range_sigma = 0.03;
   c.icp.information.correlation_length = 2.5;
   c.icp.information.registration_sigma = 0.02;
-  c.prior
-      = {21.0, 0.75, 2.5, 0.03, 0.001, 1.5, 4.0, 0.07, 0.03, 0.8, 0.06, 0.004, -1.0};
+  c.prior = {
+      21.0, 0.75, 2.5, 0.03, 0.001, 1.5, 0.3, 4.0, 0.07, 0.03, 0.8, 0.06, 0.004, -1.0};
   c.gate = {4.5, 5};
   c.penalties.attitude = {9.0, 11.0, 0.004, 0.06, false};
   c.penalties.gnss_covariance_scale = 2.5;

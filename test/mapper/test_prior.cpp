@@ -235,3 +235,99 @@ TEST(HeadingOffset, FixedOffsetOfATrueHeadingImuIsNeverCorrected)
   EXPECT_EQ(fixed.offset(), 0.0);
   EXPECT_EQ(fixed.observations(), 0u);
 }
+
+namespace {
+
+/// Penalty mode, a platform at 1 m/s with scans 1 s apart and single-grade fixes
+/// (sigma 1 m, white), registered exactly; at scan 80 the fix is 6 m off sideways (a
+/// multipath outlier). Returns that scan's estimate.
+mp::PriorEstimate
+slowPlatformWithOutlierFix(const mp::MapperConfig& config)
+{
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  prior.heading().setOffset(0.0, true); // a true-heading IMU: the map is not rotated
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  mp::PriorEstimate out;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+  for (int k = 0; k <= 80; ++k) {
+    const Eigen::Vector3d truth(1.0 * k, 0.0, 0.0);
+    Eigen::Vector3d z = truth + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    if (k == 80)
+      z = truth + Eigen::Vector3d(0.0, 6.0, 0.0);
+    const io::Frame f = frameWithFix(k, z, 1.0);
+    mp::PriorEstimate est = prior.predict(f);
+    if (k == 0)
+      p0 = est.T_map_scan.translation();
+    if (k == 80)
+      return est;
+    Eigen::Isometry3d T = est.T_map_scan;
+    T.translation() = p0 + truth;
+    if (k > 0) {
+      EXPECT_TRUE(prior.acceptsRegistration(
+          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
+          << "scan " << k;
+      prior.learnMotionNoise(T, kRegistration);
+    }
+    prior.update(f, est, T, kRegistration);
+  }
+  return out;
+}
+
+} // namespace
+
+TEST(Prior, LearntMotionNoiseRejectsAFixMetresOffOnASlowPlatform)
+{
+  // With prior.accel_sigma (2 m/s^2) the prediction of a scan 1 s ahead is +-1 m, so
+  // a fix 6 m off with sigma 1 m is inside the 5-sigma gate and drags the ICP's start
+  // metres off the map (the forest preset lost track this way). The registrations
+  // show the platform's real acceleration noise (here none): predicted with it, the
+  // same fix is rejected and the start stays on the map.
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  const mp::PriorEstimate learnt = slowPlatformWithOutlierFix(config);
+  EXPECT_TRUE(learnt.gnss_rejected);
+  EXPECT_NEAR(learnt.T_map_scan.translation().y(), 0.0, 0.1);
+  config.prior.accel_sigma_min = config.prior.accel_sigma; // nothing learnt
+  const mp::PriorEstimate fixed = slowPlatformWithOutlierFix(config);
+  EXPECT_FALSE(fixed.gnss_rejected);
+  EXPECT_GT(std::abs(fixed.T_map_scan.translation().y()), 1.0);
+}
+
+TEST(Prior, AManoeuvreTheLearntNoiseMissedIsStillAccepted)
+{
+  // After 60 s of smooth motion the learnt noise is at its floor; then the platform
+  // brakes at 2 m/s^2 for one second (1 m short of the prediction). The registration
+  // gate judges against the configured bound, so the registration is accepted, and
+  // the learnt noise rises with it.
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  prior.heading().setOffset(0.0, true);
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+  double x = 0.0;
+  for (int k = 0; k <= 61; ++k) {
+    x += k == 61 ? 1.0 : 2.0; // the last second: braking from 2 m/s to 0
+    const io::Frame f = frameWithFix(k, Eigen::Vector3d(x, 0, 0), 1.0);
+    mp::PriorEstimate est = prior.predict(f);
+    if (k == 0)
+      p0 = est.T_map_scan.translation();
+    Eigen::Isometry3d T = est.T_map_scan;
+    T.translation() = p0 + Eigen::Vector3d(x, 0, 0);
+    if (k > 0) {
+      const double before = prior.accelSigma();
+      if (k == 61) {
+        EXPECT_NEAR(before, config.prior.accel_sigma_min, 1e-9);
+      }
+      ASSERT_TRUE(prior.acceptsRegistration(
+          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
+          << "scan " << k;
+      prior.learnMotionNoise(T, kRegistration);
+    }
+    prior.update(f, est, T, kRegistration);
+  }
+  prior.predict(frameWithFix(62, Eigen::Vector3d(121, 0, 0), 1.0));
+  EXPECT_GT(prior.accelSigma(), 2.0 * config.prior.accel_sigma_min);
+}

@@ -62,6 +62,8 @@ struct ScanReport
   bool starts_map = false;
   std::string fallback_reason;
   std::string translation_source; ///< of the prior
+  /// m/s^2: the acceleration noise the prior predicted this scan with (F6).
+  double accel_sigma = 0.0;
   std::string rotation_source;
   /// Motion compensation: "off", "none (...)" when it could not run, else the point
   /// times' and the motion's sources, e.g. "point-time, rotation imu, translation

@@ -206,9 +206,17 @@ struct PriorConfig
   /// (local magnetic disturbances), H2; 0: a constant offset.
   double heading_offset_walk = 0.002;
   /// m/s^2, 1-sigma per axis: the acceleration a constant-velocity prediction misses
-  /// (white, PoseFilter F2). 2 m/s^2 covers a snowmobile's throttle and braking and a
-  /// car's ordinary driving (0.16 m at 0.4 s between scans).
+  /// (white, PoseFilter F2), at most. 2 m/s^2 covers a snowmobile's throttle and
+  /// braking and a car's ordinary driving (0.16 m at 0.4 s between scans). Prior mode
+  /// predicts with it; the registering modes with what their registrations show, up to
+  /// it (accel_sigma_min), and their registration gate allows it.
   double accel_sigma = 2.0;
+  /// m/s^2: in the registering modes the filter predicts with the acceleration noise
+  /// its registrations show (AccelNoiseEstimator, F6), between this and accel_sigma:
+  /// a sled at walking pace predicted with 2 m/s^2 is given +-1 m at 1 s between
+  /// scans, where its registrations land within 0.3 m, and a fix 6 m off then passes
+  /// the gate. Equal to accel_sigma: nothing is learnt.
+  double accel_sigma_min = 0.1;
   /// m/s, 1-sigma per axis of the velocity before any measurement (a platform that may
   /// already be moving at the first scan).
   double initial_velocity_sigma = 5.0;

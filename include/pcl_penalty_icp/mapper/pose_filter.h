@@ -22,6 +22,11 @@ struct PoseFilterNoise
   /// frame (the drift of the registrations; eq. F2). <= 0: the map has no offset
   /// state (prior mode: no registrations, the position is the fixes').
   double map_drift_sigma = 0.05;
+  /// m/s^2: the largest acceleration the platform can do. A second covariance,
+  /// P_bound, takes the filter's steps with it instead of accel_sigma (when
+  /// accel_sigma is learnt below it, AccelNoiseEstimator): registrationGateInnovation()
+  /// judges a registration against it. <= accel_sigma: P_bound = P.
+  double accel_sigma_bound = 0.0;
 };
 
 /** \brief A measured position with its covariance, and how it fits the prediction.
@@ -86,6 +91,10 @@ public:
   /** \brief F4: how a registered scan origin with covariance R fits. */
   Innovation registrationInnovation(const Eigen::Vector3d& p,
                                     const Eigen::Matrix3d& R) const;
+  /** \brief F4 with P_bound: how it fits a prediction as wide as the platform's
+   * largest acceleration (accel_sigma_bound) allows. */
+  Innovation registrationGateInnovation(const Eigen::Vector3d& p,
+                                        const Eigen::Matrix3d& R) const;
 
   /** \brief F5 with F3; false (nothing changed) when S is not positive-definite. */
   bool updateGnss(const Eigen::Vector3d& antenna,
@@ -101,6 +110,18 @@ public:
 
   /** \brief The map frame moved by delta in the GNSS frame: b -= delta. */
   void shiftMapFrame(const Eigen::Vector3d& delta);
+
+  /** \brief The acceleration noise of the next predictions (F2; m/s^2). */
+  void
+  setAccelSigma(double sigma)
+  {
+    noise_.accel_sigma = sigma;
+  }
+  double
+  accelSigma() const
+  {
+    return noise_.accel_sigma;
+  }
 
   /** \brief The velocity is unknown again (after a jump of the pose). */
   void forgetVelocity();
@@ -145,7 +166,8 @@ public:
 private:
   Innovation innovation(const Eigen::Matrix<double, 3, 9>& H,
                         const Eigen::Vector3d& z,
-                        const Eigen::Matrix3d& R) const;
+                        const Eigen::Matrix3d& R,
+                        const Matrix9d& P) const;
   bool update(const Eigen::Matrix<double, 3, 9>& H,
               const Eigen::Vector3d& z,
               const Eigen::Matrix3d& R);
@@ -157,6 +179,7 @@ private:
   bool velocity_measured_ = false;     ///< see velocityKnown()
   Vector9d x_ = Vector9d::Zero();
   Matrix9d P_ = Matrix9d::Zero();
+  Matrix9d P_bound_ = Matrix9d::Zero(); ///< P with accel_sigma_bound (see there)
 };
 
 } // namespace mapper

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <pcl_penalty_icp/io/frame.h>
+#include <pcl_penalty_icp/mapper/accel_noise_estimator.h>
 #include <pcl_penalty_icp/mapper/heading_offset.h>
 #include <pcl_penalty_icp/mapper/mahalanobis_gate.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
@@ -80,14 +81,29 @@ public:
   PriorEstimate predict(const io::Frame& frame);
 
   /** \brief The registered pose T against the prediction, in the one gate: the scan
-   * origin's innovation with S = filter covariance + C_position (F4) and the
-   * rotation's, log(R_T R_prior^T) in the map frame, with S = rotation_sigma^2 I +
+   * origin's innovation with S = filter covariance + C_position (F4), the
+   * acceleration noise widened to the configured prior.accel_sigma (what the platform
+   * can do, not what it did lately: F6 learns only from accepted registrations), and
+   * the rotation's, log(R_T R_prior^T) in the map frame, with S = rotation_sigma^2 I +
    * C_rotation. Both must be inside; `why` gets the distances when they are not. */
   bool acceptsRegistration(const PriorEstimate& prior,
                            const Eigen::Isometry3d& T,
                            const Eigen::Matrix3d& C_rotation,
                            const Eigen::Matrix3d& C_position,
                            std::string* why = nullptr) const;
+
+  /** \brief Learns the prediction's acceleration noise (AccelNoiseEstimator, F6) from
+   * the registered pose T of the scan last predicted, which the gate accepted, with
+   * its position covariance (registering modes, once the velocity is known; otherwise
+   * nothing). */
+  void learnMotionNoise(const Eigen::Isometry3d& T, const Eigen::Matrix3d& C_position);
+
+  /** \brief m/s^2: the acceleration noise of the last prediction. */
+  double
+  accelSigma() const
+  {
+    return predicted_.accelSigma();
+  }
 
   /** \brief The final pose of the scan last predicted. With `registration` (its
    * position covariance) the filter is updated with T (F4); without (prior mode, a
@@ -154,6 +170,8 @@ private:
   PoseFilter filter_;
   PoseFilter predicted_; ///< filter_ before this scan's fix (registering modes)
   MahalanobisGate gate_;
+  AccelNoiseEstimator accel_;
+  double predict_dt_ = 0.0; ///< s: the time of the last prediction
   std::size_t frames_ = 0;
   double last_stamp_ = 0.0;
   Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();
