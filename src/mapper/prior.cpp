@@ -239,9 +239,16 @@ Prior::learnMotionNoise(const Eigen::Isometry3d& T, const Eigen::Matrix3d& C_pos
 {
   // Against the prediction before the fix, as the gate judges it; not while the
   // velocity is unknown (the prediction's error is then the velocity's, not an
-  // acceleration).
+  // acceleration), nor while the platform stands (prior.moving_speed): standing says
+  // nothing of how it accelerates when it drives off.
   if (!row_.registration || frames_ == 0 || !predicted_.initialised()
       || !predicted_.velocityKnown())
+    return;
+  const double dt = predict_dt_;
+  const double speed
+      = dt > 0.0 ? (T.translation() - last_pose_.translation()).norm() / dt : 0.0;
+  if (!(predicted_.velocity().norm() >= config_.moving_speed)
+      || !(speed >= config_.moving_speed))
     return;
   accel_.add(predicted_.registrationInnovation(T.translation(), C_position),
              C_position,

@@ -331,3 +331,37 @@ TEST(Prior, AManoeuvreTheLearntNoiseMissedIsStillAccepted)
   prior.predict(frameWithFix(62, Eigen::Vector3d(121, 0, 0), 1.0));
   EXPECT_GT(prior.accelSigma(), 2.0 * config.prior.accel_sigma_min);
 }
+
+TEST(Prior, StandingStillTeachesNothingAboutTheAcceleration)
+{
+  // 30 s standing (registrations exactly where predicted), then driving: the noise
+  // stays at the configured bound while the platform stands (a platform at rest says
+  // nothing of how hard it drives off: learnt at rest, the prediction held a baseline
+  // on skidoo's open plateau at its start for good), and is learnt once it moves.
+  mp::MapperConfig config;
+  config.mode = mp::MapperMode::Penalty;
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  prior.heading().setOffset(0.0, true);
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+  for (int k = 0; k <= 90; ++k) {
+    const double x = k <= 30 ? 0.0 : 2.0 * (k - 30);
+    const io::Frame f = frameWithFix(k, Eigen::Vector3d(x, 0, 0), 1.0);
+    mp::PriorEstimate est = prior.predict(f);
+    if (k == 0)
+      p0 = est.T_map_scan.translation();
+    if (k <= 31) {
+      EXPECT_DOUBLE_EQ(prior.accelSigma(), config.prior.accel_sigma) << "scan " << k;
+    }
+    Eigen::Isometry3d T = est.T_map_scan;
+    T.translation() = p0 + Eigen::Vector3d(x, 0, 0);
+    if (k > 0) {
+      ASSERT_TRUE(prior.acceptsRegistration(
+          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
+          << "scan " << k;
+      prior.learnMotionNoise(T, kRegistration);
+    }
+    prior.update(f, est, T, kRegistration);
+  }
+  EXPECT_LT(prior.accelSigma(), 0.5 * config.prior.accel_sigma);
+}
