@@ -255,7 +255,7 @@ PriorConfig::validate() const
   c.within(heading_observation_sigma, "heading_observation_sigma", 1e-6, 1.0);
   c.within(heading_offset_walk, "heading_offset_walk", 0.0, 1.0);
   c.positive(accel_sigma, "accel_sigma");
-  c.within(accel_sigma_min, "accel_sigma_min", 1e-6, accel_sigma);
+  c.within(accel_sigma_min, "accel_sigma_min", 1e-3, accel_sigma);
   c.within(initial_velocity_sigma, "initial_velocity_sigma", 1e-3, 1e3);
   c.within(map_drift_sigma, "map_drift_sigma", 1e-6, 10.0);
   c.within(imu_rotation_rate_sigma, "imu_rotation_rate_sigma", 1e-6, 10.0);

@@ -93,6 +93,7 @@ foreach(c
     "twice|twice.yaml: mapper config key 'map.epsilon' is given twice"
     "kernel_unknown|kernel_unknown.yaml: bad value for 'icp.robust_kernel.type'"
     "output_drift_unknown|output_drift_unknown.yaml: bad value for 'prior.output_drift': unknown output drift 'rtk'"
+    "accel_min_above_bound|accel_min_above_bound.yaml: MapperConfig: prior.accel_sigma_min must be in .0.001, 1. .got 1.5."
     "mode_unknown|mode_unknown.yaml: bad value for 'mode'"
     "min_above_max|min_above_max.yaml: MapperConfig: scan.min_range must be"
     "empty|empty.yaml: mapper config is empty"

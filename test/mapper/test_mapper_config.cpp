@@ -140,6 +140,10 @@ TEST(MapperConfig, EachPartNamesItsDottedKey)
   mp::PriorConfig prior;
   prior.registration_sigma = 0.0;
   EXPECT_NE(message(prior).find("prior.registration_sigma must be"), std::string::npos);
+  prior = mp::PriorConfig();
+  prior.accel_sigma_min = 3.0; // above the bound accel_sigma (2)
+  EXPECT_EQ(message(prior),
+            "MapperConfig: prior.accel_sigma_min must be in [0.001, 2] (got 3)");
   icp = mp::IcpConfig();
   icp.information.range_sigma = -1.0;
   EXPECT_NE(message(icp).find("icp.information: "), std::string::npos);
