@@ -238,15 +238,43 @@ TEST(HeadingOffset, FixedOffsetOfATrueHeadingImuIsNeverCorrected)
 
 namespace {
 
+/// The prior of `config` with a true-heading IMU (the map is not rotated).
+mp::Prior
+trueHeadingPrior(const mp::MapperConfig& config)
+{
+  mp::Prior prior(
+      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
+  prior.heading().setOffset(0.0, true);
+  return prior;
+}
+
+/// The scan of `est` registered exactly at `position` (map frame): after the first
+/// scan the gate must accept it and the prior learns from it; then the update.
+void
+registerAt(mp::Prior& prior,
+           const io::Frame& f,
+           const mp::PriorEstimate& est,
+           const Eigen::Vector3d& position,
+           bool first)
+{
+  Eigen::Isometry3d T = est.T_map_scan;
+  T.translation() = position;
+  if (!first) {
+    EXPECT_TRUE(prior.acceptsRegistration(
+        est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
+        << "scan at " << f.stamp;
+    prior.learnMotionNoise(T, kRegistration);
+  }
+  prior.update(f, est, T, kRegistration);
+}
+
 /// Penalty mode, a platform at 1 m/s with scans 1 s apart and single-grade fixes
 /// (sigma 1 m, white), registered exactly; at scan 80 the fix is 6 m off sideways (a
 /// multipath outlier). Returns that scan's estimate.
 mp::PriorEstimate
 slowPlatformWithOutlierFix(const mp::MapperConfig& config)
 {
-  mp::Prior prior(
-      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
-  prior.heading().setOffset(0.0, true); // a true-heading IMU: the map is not rotated
+  mp::Prior prior = trueHeadingPrior(config);
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   mp::PriorEstimate out;
@@ -262,15 +290,7 @@ slowPlatformWithOutlierFix(const mp::MapperConfig& config)
       p0 = est.T_map_scan.translation();
     if (k == 80)
       return est;
-    Eigen::Isometry3d T = est.T_map_scan;
-    T.translation() = p0 + truth;
-    if (k > 0) {
-      EXPECT_TRUE(prior.acceptsRegistration(
-          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
-          << "scan " << k;
-      prior.learnMotionNoise(T, kRegistration);
-    }
-    prior.update(f, est, T, kRegistration);
+    registerAt(prior, f, est, p0 + truth, k == 0);
   }
   return out;
 }
@@ -303,30 +323,19 @@ TEST(Prior, AManoeuvreTheLearntNoiseMissedIsStillAccepted)
   // the learnt noise rises with it.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Penalty;
-  mp::Prior prior(
-      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
-  prior.heading().setOffset(0.0, true);
+  mp::Prior prior = trueHeadingPrior(config);
   Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
   double x = 0.0;
   for (int k = 0; k <= 61; ++k) {
     x += k == 61 ? 1.0 : 2.0; // the last second: braking from 2 m/s to 0
     const io::Frame f = frameWithFix(k, Eigen::Vector3d(x, 0, 0), 1.0);
-    mp::PriorEstimate est = prior.predict(f);
+    const mp::PriorEstimate est = prior.predict(f);
     if (k == 0)
       p0 = est.T_map_scan.translation();
-    Eigen::Isometry3d T = est.T_map_scan;
-    T.translation() = p0 + Eigen::Vector3d(x, 0, 0);
-    if (k > 0) {
-      const double before = prior.accelSigma();
-      if (k == 61) {
-        EXPECT_NEAR(before, config.prior.accel_sigma_min, 1e-9);
-      }
-      ASSERT_TRUE(prior.acceptsRegistration(
-          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
-          << "scan " << k;
-      prior.learnMotionNoise(T, kRegistration);
+    if (k == 61) {
+      EXPECT_NEAR(prior.accelSigma(), config.prior.accel_sigma_min, 1e-9);
     }
-    prior.update(f, est, T, kRegistration);
+    registerAt(prior, f, est, p0 + Eigen::Vector3d(x, 0, 0), k == 0);
   }
   prior.predict(frameWithFix(62, Eigen::Vector3d(121, 0, 0), 1.0));
   EXPECT_GT(prior.accelSigma(), 2.0 * config.prior.accel_sigma_min);
@@ -340,28 +349,18 @@ TEST(Prior, StandingStillTeachesNothingAboutTheAcceleration)
   // on skidoo's open plateau at its start for good), and is learnt once it moves.
   mp::MapperConfig config;
   config.mode = mp::MapperMode::Penalty;
-  mp::Prior prior(
-      config.prior, config.gate, config.penalties, config.mode, io::Extrinsics());
-  prior.heading().setOffset(0.0, true);
+  mp::Prior prior = trueHeadingPrior(config);
   Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
   for (int k = 0; k <= 90; ++k) {
     const double x = k <= 30 ? 0.0 : 2.0 * (k - 30);
     const io::Frame f = frameWithFix(k, Eigen::Vector3d(x, 0, 0), 1.0);
-    mp::PriorEstimate est = prior.predict(f);
+    const mp::PriorEstimate est = prior.predict(f);
     if (k == 0)
       p0 = est.T_map_scan.translation();
     if (k <= 31) {
       EXPECT_DOUBLE_EQ(prior.accelSigma(), config.prior.accel_sigma) << "scan " << k;
     }
-    Eigen::Isometry3d T = est.T_map_scan;
-    T.translation() = p0 + Eigen::Vector3d(x, 0, 0);
-    if (k > 0) {
-      ASSERT_TRUE(prior.acceptsRegistration(
-          est, T, 1e-6 * Eigen::Matrix3d::Identity(), kRegistration))
-          << "scan " << k;
-      prior.learnMotionNoise(T, kRegistration);
-    }
-    prior.update(f, est, T, kRegistration);
+    registerAt(prior, f, est, p0 + Eigen::Vector3d(x, 0, 0), k == 0);
   }
   EXPECT_LT(prior.accelSigma(), 0.5 * config.prior.accel_sigma);
 }
