@@ -1,6 +1,5 @@
 // AccelNoiseEstimator (F6): the acceleration noise of the prior's constant-velocity
-// prediction learnt from the registrations' innovations, and the filter's second
-// covariance (P_bound) that the registration gate uses.
+// prediction learnt from the registrations' innovations.
 #include <pcl_penalty_icp/mapper/accel_noise_estimator.h>
 #include <pcl_penalty_icp/mapper/pose_filter.h>
 
@@ -127,31 +126,4 @@ TEST(AccelNoiseEstimator, BoundsAndNothingLearntWithoutRoom)
   for (int k = 0; k < 20; ++k)
     fixed.add(innovation(0.0, 2.0), R, 1.0, 2.0);
   EXPECT_DOUBLE_EQ(fixed.sigma(), 2.0);
-}
-
-TEST(PoseFilter, GateCovarianceIsTheBoundsAndEqualsPWithoutLearning)
-{
-  mp::PoseFilterNoise noise;
-  noise.accel_sigma = 2.0;
-  noise.accel_sigma_bound = 2.0;
-  mp::PoseFilter f(noise);
-  f.initialise(Eigen::Vector3d::Zero(), 0.01 * Eigen::Matrix3d::Identity());
-  const Eigen::Matrix3d R = 0.05 * 0.05 * Eigen::Matrix3d::Identity();
-  for (int k = 1; k <= 20; ++k) {
-    f.predict(1.0);
-    f.updateRegistration(Eigen::Vector3d(k, 0, 0), R);
-  }
-  mp::PoseFilter learnt = f;
-  f.predict(1.0);
-  const Eigen::Vector3d z(21.0, 0.0, 0.0);
-  // The same steps: the gate's covariance is the filter's, bit for bit.
-  EXPECT_EQ(f.registrationGateInnovation(z, R).S, f.registrationInnovation(z, R).S);
-  // Predicting with a learnt 0.2 m/s^2: the filter's prediction narrows, the gate's
-  // stays as wide as 2 m/s^2 allows.
-  learnt.setAccelSigma(0.2);
-  learnt.predict(1.0);
-  const double s_filter = learnt.registrationInnovation(z, R).S(0, 0);
-  const double s_gate = learnt.registrationGateInnovation(z, R).S(0, 0);
-  EXPECT_LT(s_filter, 0.25 * s_gate);
-  EXPECT_NEAR(s_gate, f.registrationInnovation(z, R).S(0, 0), 1e-12);
 }
