@@ -85,13 +85,10 @@ mapAndJudge(const ppi::io::Dataset& dataset,
             const std::string& run_dir,
             std::size_t max_scans,
             std::size_t samples,
-            ppi::mapper::MapIndex map_index,
-            ppi::mapper::OutputDrift output_drift)
+            const ppi::mapper::MapperConfig& base)
 {
-  ppi::mapper::MapperConfig config;
+  ppi::mapper::MapperConfig config = base;
   config.mode = ppi::mapper::parseMapperMode(mode);
-  config.map_index.type = map_index;
-  config.prior.output_drift = output_drift;
   ppi::mapper::RunOptions ro;
   ro.max_scans = max_scans;
   ro.write_map = false;
@@ -152,9 +149,24 @@ main(int argc, char** argv)
                  "prior.output_drift of the penalty modes: none, filtered or smoothed")
       ->check(CLI::IsMember({"none", "filtered", "smoothed"}))
       ->capture_default_str();
+  std::string config_path;
+  app.add_option("--config",
+                 config_path,
+                 "YAML of MapperConfig keys: the base of every run (the mode is set per "
+                 "run; --map-index and --output-drift override it when given)");
   CLI11_PARSE(app, argc, argv);
-  const auto index = ppi::mapper::parseMapIndex(map_index);
-  const auto drift = ppi::mapper::parseOutputDrift(output_drift);
+  ppi::mapper::MapperConfig base;
+  try {
+    if (!config_path.empty())
+      base = ppi::mapper::loadMapperConfigYaml(config_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_real: --config %s: %s\n", config_path.c_str(), e.what());
+    return 2;
+  }
+  if (config_path.empty() || app.count("--map-index") > 0)
+    base.map_index.type = ppi::mapper::parseMapIndex(map_index);
+  if (config_path.empty() || app.count("--output-drift") > 0)
+    base.prior.output_drift = ppi::mapper::parseOutputDrift(output_drift);
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path tmp
@@ -212,8 +224,7 @@ main(int argc, char** argv)
                             run,
                             max_scans,
                             samples,
-                            index,
-                            drift);
+                            base);
         r.sequence = "nuscenes";
         r.grade = grade;
         rows.push_back(r);
@@ -229,7 +240,7 @@ main(int argc, char** argv)
       const bench_real::StackedScans ks(*ds, kStride, kMinRange, kMaxRange, max_scans);
       const std::string run = root + "/real_kitti360/baseline";
       Row r
-          = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, index, drift);
+          = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, base);
       r.sequence = "kitti360";
       r.grade = "-";
       rows.push_back(r);
