@@ -48,6 +48,8 @@ struct LocalMap::VoxelLookups
   static constexpr std::uint64_t kNoKey = ~std::uint64_t(0); // voxelKey uses 63 bits
   std::uint64_t key[kSize];
   std::uint32_t value[kSize];
+  /// The map point that answered the last covered query (kNoPoint: none).
+  std::uint32_t last_cover = kNoPoint;
   VoxelLookups()
   {
     std::fill(key, key + kSize, kNoKey);
@@ -106,13 +108,22 @@ LocalMap::hasPointWithin(const Eigen::Vector3f& p,
   const Eigen::Vector3i hi = voxelCell(p + r, target_leaf_);
   const Eigen::Vector3i own = voxelCell(p, target_leaf_);
   const float r2 = radius * radius;
+  // Consecutive scan points are often centimetres apart (a dense sweep's rings): the
+  // map point that covered the last one then covers this one too (any point within the
+  // radius gives the same answer), and no voxel is looked up.
+  if (cache && cache->last_cover != kNoPoint && cache->last_cover >= first
+      && (xyz_[cache->last_cover] - p).squaredNorm() < r2)
+    return true;
   const auto anyWithin = [&](int ix, int iy, int iz) {
     const std::uint32_t t = findTarget(voxelKey(ix, iy, iz), cache);
     if (t == VoxelHashMap::kNone)
       return false;
     for (std::uint32_t i = targets_[t].head_; i != kNoPoint && i >= first; i = next_[i])
-      if ((xyz_[i] - p).squaredNorm() < r2)
+      if ((xyz_[i] - p).squaredNorm() < r2) {
+        if (cache)
+          cache->last_cover = i;
         return true;
+      }
     return false;
   };
   if (anyWithin(own.x(), own.y(), own.z()))
