@@ -256,27 +256,51 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
                                 + " point times for " + std::to_string(scan.size())
                                 + " points");
   const auto n = static_cast<std::ptrdiff_t>(scan.size());
+  if (n == 0)
+    return;
+  // D1 at the edges of short time bins, linearly interpolated in between: a dense
+  // sweep has a time per point (HDL-64E: 120k), and the exponential of each cost more
+  // than the rest of the deskew. The interpolation's error is about h^2 w^2 |p| / 8
+  // (h the bin, w the angular rate): below 1e-6 m at 100 m for bins of 20 us turning
+  // at 1 rad/s, far below the float coordinates' resolution there. Bins of at most
+  // kBin, at most one per 8 points.
+  constexpr double kBin = 2e-5;
+  const auto [lo_it, hi_it] = std::minmax_element(times.begin(), times.end());
+  const double t_lo = *lo_it, t_hi = *hi_it;
+  const bool table = std::isfinite(t_lo) && std::isfinite(t_hi) && t_hi > t_lo;
+  std::vector<Eigen::Matrix<double, 3, 4>> poses;
+  double inv_h = 0.0;
+  std::ptrdiff_t bins = 0;
+  if (table) {
+    bins = static_cast<std::ptrdiff_t>(std::ceil((t_hi - t_lo) / kBin));
+    bins = std::clamp<std::ptrdiff_t>(bins, 1, std::max<std::ptrdiff_t>(1, n / 8));
+    inv_h = static_cast<double>(bins) / (t_hi - t_lo);
+    poses.resize(bins + 1);
+    for (std::ptrdiff_t k = 0; k <= bins; ++k)
+      poses[k] = sweepPose(motion, t_lo + static_cast<double>(k) / inv_h)
+                     .matrix()
+                     .topRows<3>();
+  }
   // Arithmetic only in the loop: nothing can throw out of the parallel region.
-#pragma omp parallel if (scan.size() >= parallelism.min_points_for_threads_search)     \
+#pragma omp parallel for schedule(                                                     \
+    static) if (scan.size() >= parallelism.min_points_for_threads_search)              \
     num_threads(parallelism.ompThreads())
-  {
-    // Points fired together (one column of a spinning lidar) share a time, and
-    // consecutive points often come from the same column: the pose of the last time
-    // is kept (the same value, computed once; per thread, so the same for any count).
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    float t_of_T = std::numeric_limits<float>::quiet_NaN();
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      auto& p = scan[i];
-      if (!(times[i] == t_of_T)) {
-        t_of_T = times[i];
-        T = sweepPose(motion, static_cast<double>(t_of_T));
-      }
-      const Eigen::Vector3d q = T * Eigen::Vector3d(p.x, p.y, p.z); // D2
-      p.x = static_cast<float>(q.x());
-      p.y = static_cast<float>(q.y());
-      p.z = static_cast<float>(q.z());
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    auto& p = scan[i];
+    const Eigen::Vector4d h(p.x, p.y, p.z, 1.0);
+    Eigen::Vector3d q;
+    if (table && std::isfinite(times[i])) {
+      const double u = (static_cast<double>(times[i]) - t_lo) * inv_h;
+      const std::ptrdiff_t k = std::clamp<std::ptrdiff_t>(
+          static_cast<std::ptrdiff_t>(std::floor(u)), 0, bins - 1);
+      const double a = u - static_cast<double>(k);
+      q = (1.0 - a) * (poses[k] * h) + a * (poses[k + 1] * h); // D2
+    } else {
+      q = sweepPose(motion, static_cast<double>(times[i])).matrix().topRows<3>() * h;
     }
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
   }
 }
 

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 using namespace pcl_penalty_icp;
@@ -319,4 +320,37 @@ TEST(Deskew, ThreadCountDoesNotChangeTimesOrPoints)
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_GT(moved, a.size() / 2); // the deskew did move the points
+}
+
+// deskewScan interpolates D1 between short time bins: on the real KITTI-360 sweep
+// (a time per point, up to 80 m) turning at 1 rad/s about a tilted axis and driving at
+// 20 m/s, every point lies within 1e-5 m of its exact D2 (float coordinates there
+// resolve 4e-6 m). A time that is not finite still gives a non-finite point.
+TEST(Deskew, InterpolatedPosesMatchTheExactDeskew)
+{
+  const std::string dir = std::string(PPI_SHARED_DATA_DIR)
+                          + "/kitti360_0000_3000-3029/velodyne_points/data";
+  if (!std::filesystem::is_directory(dir))
+    GTEST_SKIP() << dir << " not found";
+  const auto ds = io::ScanFolderDataset::open(dir);
+  const io::Frame f = ds->frame(0);
+  std::string source;
+  std::vector<float> t = mp::framePointTimes(f, source);
+  ASSERT_GT(t.size(), 100000u);
+  mp::SweepMotion m;
+  m.linear_velocity = Eigen::Vector3d(20.0, 0.5, 0.2);
+  m.angular_velocity = Eigen::Vector3d(0.3, 0.2, 0.9).normalized();
+  t[17] = std::numeric_limits<float>::quiet_NaN();
+  pcl::PointCloud<pcl::PointXYZI> a = *f.scan;
+  mp::deskewScan(a, t, m);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (i == 17)
+      continue;
+    const Eigen::Vector3d p = (*f.scan)[i].getVector3fMap().cast<double>();
+    const Eigen::Vector3d want = mp::sweepPose(m, t[i]) * p;
+    worst = std::max(worst, (a[i].getVector3fMap().cast<double>() - want).norm());
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_FALSE(a[17].getVector3fMap().allFinite());
 }

@@ -128,8 +128,11 @@ std::vector<float> framePointTimes(const io::Frame& frame,
                                    std::string& source,
                                    const Parallelism& parallelism = Parallelism());
 
-/** \brief D2 applied to every point of `scan` in place (intensity kept). `times` must
- * hold one time per point; throws std::invalid_argument otherwise. In parallel from
+/** \brief D2 applied to every point of `scan` in place (intensity kept), D1 evaluated
+ * at the edges of time bins of at most 20 us and interpolated linearly in between
+ * (within 1e-5 m of the exact D2 at 80 m turning at 1 rad/s; a dense sweep has a time
+ * per point). `times` must hold one time per point; throws std::invalid_argument
+ * otherwise; a time that is not finite gives a non-finite point. In parallel from
  * parallelism.min_points_for_threads_search points on (the same points for any
  * thread count). */
 void deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
