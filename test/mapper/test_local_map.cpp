@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <unordered_map>
 #include <vector>
 
 namespace mp = pcl_penalty_icp::mapper;
@@ -48,6 +49,60 @@ TEST(LocalMap, EpsilonInsertionAndCut)
                 <= 20.0;
   EXPECT_EQ(cut.size(), expected);
   EXPECT_GT(map.memoryBytes(), map.size() * 16); // at least xyz + chain per point
+}
+
+// The epsilon insertion against the greedy rule it implements, on dense rings whose
+// consecutive points are 1-3 cm apart (as a sweep's: the covering point of the
+// previous query is tried first): a point is inserted exactly when no map point,
+// older or inserted before it by the same call, lies within epsilon. The reference
+// is that rule, point by point, on a plain hash of epsilon cells.
+TEST(LocalMap, EpsilonInsertionIsTheGreedyRule)
+{
+  mp::MapperConfig config;
+  mp::LocalMap map(config.map, config.parallelism);
+  const float eps = static_cast<float>(config.map.epsilon);
+  std::vector<Eigen::Vector3f> ref;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells;
+  const auto covered = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3i c = mp::voxelCell(p, eps);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(mp::voxelKey(c.x() + dx, c.y() + dy, c.z() + dz));
+          if (it != cells.end())
+            for (const int i : it->second)
+              if ((ref[i] - p).squaredNorm() < eps * eps)
+                return true;
+        }
+    return false;
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> step(0.01f, 0.03f), jitter(-0.01f, 0.01f);
+  for (int sweep = 0; sweep < 3; ++sweep) {
+    pcl::PointCloud<pcl::PointXYZ> pts;
+    for (int ring = 0; ring < 8; ++ring) {
+      const float r = 3.f + 1.5f * ring + 0.4f * sweep;
+      for (float a = 0.f; a < 2.f * static_cast<float>(M_PI); a += step(rng) / r)
+        pts.push_back(pcl::PointXYZ(r * std::cos(a) + 0.3f * sweep + jitter(rng),
+                                    r * std::sin(a) + jitter(rng),
+                                    -1.7f + 0.01f * ring + jitter(rng)));
+    }
+    std::size_t want = 0;
+    for (const auto& q : pts) {
+      const Eigen::Vector3f p = q.getVector3fMap();
+      if (covered(p))
+        continue;
+      cells[mp::voxelKey(mp::voxelCell(p, eps))].push_back(
+          static_cast<int>(ref.size()));
+      ref.push_back(p);
+      ++want;
+    }
+    ASSERT_EQ(map.insert(pts), want) << "sweep " << sweep;
+  }
+  const auto all = map.points();
+  ASSERT_EQ(all->size(), ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    ASSERT_TRUE((*all)[i].getVector3fMap() == ref[i]) << "map point " << i;
 }
 
 TEST(LocalMap, CompactGaussianRoundTrip)
