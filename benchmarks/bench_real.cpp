@@ -150,17 +150,19 @@ main(int argc, char** argv)
       ->check(CLI::IsMember({"none", "filtered", "smoothed"}))
       ->capture_default_str();
   std::string config_path;
-  app.add_option("--config",
-                 config_path,
-                 "YAML of MapperConfig keys: the base of every run (the mode is set per "
-                 "run; --map-index and --output-drift override it when given)");
+  app.add_option(
+      "--config",
+      config_path,
+      "YAML of MapperConfig keys: the base of every run (the mode is set per "
+      "run; --map-index and --output-drift override it when given)");
   CLI11_PARSE(app, argc, argv);
   ppi::mapper::MapperConfig base;
   try {
     if (!config_path.empty())
       base = ppi::mapper::loadMapperConfigYaml(config_path);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_real: --config %s: %s\n", config_path.c_str(), e.what());
+    std::fprintf(
+        stderr, "bench_real: --config %s: %s\n", config_path.c_str(), e.what());
     return 2;
   }
   if (config_path.empty() || app.count("--map-index") > 0)
@@ -217,14 +219,8 @@ main(int argc, char** argv)
         std::printf("[nuscenes] %s %s\n", grade.c_str(), mode.c_str());
         std::fflush(stdout);
         const std::string run = nusc + "/" + grade + "_" + mode;
-        Row r = mapAndJudge(*ds,
-                            ds->groundTruth(),
-                            *stacked,
-                            mode,
-                            run,
-                            max_scans,
-                            samples,
-                            base);
+        Row r = mapAndJudge(
+            *ds, ds->groundTruth(), *stacked, mode, run, max_scans, samples, base);
         r.sequence = "nuscenes";
         r.grade = grade;
         rows.push_back(r);
@@ -239,8 +235,7 @@ main(int argc, char** argv)
       const auto ds = ppi::io::openDataset(k360);
       const bench_real::StackedScans ks(*ds, kStride, kMinRange, kMaxRange, max_scans);
       const std::string run = root + "/real_kitti360/baseline";
-      Row r
-          = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, base);
+      Row r = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, base);
       r.sequence = "kitti360";
       r.grade = "-";
       rows.push_back(r);
