@@ -265,21 +265,28 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
   // at 1 rad/s, far below the float coordinates' resolution there. Bins of at most
   // kBin, at most one per 8 points.
   constexpr double kBin = 2e-5;
-  const auto [lo_it, hi_it] = std::minmax_element(times.begin(), times.end());
-  const double t_lo = *lo_it, t_hi = *hi_it;
-  const bool table = std::isfinite(t_lo) && std::isfinite(t_hi) && t_hi > t_lo;
+  double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo;
+  for (const float t : times)
+    if (std::isfinite(t)) {
+      t_lo = std::min(t_lo, static_cast<double>(t));
+      t_hi = std::max(t_hi, static_cast<double>(t));
+    }
+  // poses[k] = D1 at t_lo + k (t_hi - t_lo) / bins; one pose when every time is the
+  // same (bins = 0), none when no time is finite.
   std::vector<Eigen::Matrix<double, 3, 4>> poses;
   double inv_h = 0.0;
   std::ptrdiff_t bins = 0;
-  if (table) {
+  if (t_hi > t_lo) {
     bins = static_cast<std::ptrdiff_t>(std::ceil((t_hi - t_lo) / kBin));
     bins = std::clamp<std::ptrdiff_t>(bins, 1, std::max<std::ptrdiff_t>(1, n / 8));
     inv_h = static_cast<double>(bins) / (t_hi - t_lo);
+  }
+  if (t_hi >= t_lo) {
     poses.resize(bins + 1);
-    for (std::ptrdiff_t k = 0; k <= bins; ++k)
-      poses[k] = sweepPose(motion, t_lo + static_cast<double>(k) / inv_h)
-                     .matrix()
-                     .topRows<3>();
+    for (std::ptrdiff_t k = 0; k <= bins; ++k) {
+      const double t = bins == 0 ? t_lo : t_lo + (t_hi - t_lo) * k / bins;
+      poses[k] = sweepPose(motion, t).matrix().topRows<3>();
+    }
   }
   // Arithmetic only in the loop: nothing can throw out of the parallel region.
 #pragma omp parallel for schedule(                                                     \
@@ -289,14 +296,16 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
     auto& p = scan[i];
     const Eigen::Vector4d h(p.x, p.y, p.z, 1.0);
     Eigen::Vector3d q;
-    if (table && std::isfinite(times[i])) {
+    if (!std::isfinite(times[i])) {
+      q = sweepPose(motion, static_cast<double>(times[i])).matrix().topRows<3>() * h;
+    } else if (bins == 0) {
+      q = poses[0] * h; // D2
+    } else {
       const double u = (static_cast<double>(times[i]) - t_lo) * inv_h;
       const std::ptrdiff_t k = std::clamp<std::ptrdiff_t>(
           static_cast<std::ptrdiff_t>(std::floor(u)), 0, bins - 1);
       const double a = u - static_cast<double>(k);
       q = (1.0 - a) * (poses[k] * h) + a * (poses[k + 1] * h); // D2
-    } else {
-      q = sweepPose(motion, static_cast<double>(times[i])).matrix().topRows<3>() * h;
     }
     p.x = static_cast<float>(q.x());
     p.y = static_cast<float>(q.y());

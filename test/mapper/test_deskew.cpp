@@ -325,7 +325,8 @@ TEST(Deskew, ThreadCountDoesNotChangeTimesOrPoints)
 // deskewScan interpolates D1 between short time bins: on the real KITTI-360 sweep
 // (a time per point, up to 80 m) turning at 1 rad/s about a tilted axis and driving at
 // 20 m/s, every point lies within 1e-5 m of its exact D2 (float coordinates there
-// resolve 4e-6 m). A time that is not finite still gives a non-finite point.
+// resolve 4e-6 m). A time that is not finite still gives a non-finite point (the first
+// one too), and one time for all points gives that time's pose.
 TEST(Deskew, InterpolatedPosesMatchTheExactDeskew)
 {
   const std::string dir = std::string(PPI_SHARED_DATA_DIR)
@@ -340,17 +341,27 @@ TEST(Deskew, InterpolatedPosesMatchTheExactDeskew)
   mp::SweepMotion m;
   m.linear_velocity = Eigen::Vector3d(20.0, 0.5, 0.2);
   m.angular_velocity = Eigen::Vector3d(0.3, 0.2, 0.9).normalized();
-  t[17] = std::numeric_limits<float>::quiet_NaN();
+  t[0] = t[17] = std::numeric_limits<float>::quiet_NaN();
   pcl::PointCloud<pcl::PointXYZI> a = *f.scan;
   mp::deskewScan(a, t, m);
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (i == 17)
+    if (i == 0 || i == 17)
       continue;
     const Eigen::Vector3d p = (*f.scan)[i].getVector3fMap().cast<double>();
     const Eigen::Vector3d want = mp::sweepPose(m, t[i]) * p;
     worst = std::max(worst, (a[i].getVector3fMap().cast<double>() - want).norm());
   }
   EXPECT_LT(worst, 1e-5);
+  EXPECT_FALSE(a[0].getVector3fMap().allFinite());
   EXPECT_FALSE(a[17].getVector3fMap().allFinite());
+  // One time for every point (a sweep stamped at once): D2 with that time's pose.
+  pcl::PointCloud<pcl::PointXYZI> b = *f.scan;
+  mp::deskewScan(b, std::vector<float>(b.size(), 0.03f), m);
+  const Eigen::Isometry3d T = mp::sweepPose(m, 0.03f);
+  for (std::size_t i = 0; i < b.size(); i += 97)
+    EXPECT_LT((b[i].getVector3fMap().cast<double>()
+               - T * (*f.scan)[i].getVector3fMap().cast<double>())
+                  .norm(),
+              1e-5);
 }
