@@ -31,6 +31,18 @@ arcMotion()
   return m;
 }
 
+/// The shared KITTI-360 scans (null when the data folder lacks them).
+const std::string kKitti360 = std::string(PPI_SHARED_DATA_DIR)
+                              + "/kitti360_0000_3000-3029/velodyne_points/data";
+
+io::ScanFolderDataset::Ptr
+kitti360()
+{
+  if (!std::filesystem::is_directory(kKitti360))
+    return nullptr;
+  return io::ScanFolderDataset::open(kKitti360);
+}
+
 /// Flat ground and a ring of buildings around the origin.
 sim::World
 townWorld()
@@ -253,11 +265,9 @@ TEST(Deskew, FramePointTimesPreferTheTimeField)
 // start azimuth puts a drop inside every ring.
 TEST(Deskew, AzimuthTimesOfKitti360IncreaseOverEachRing)
 {
-  const std::string dir = std::string(PPI_SHARED_DATA_DIR)
-                          + "/kitti360_0000_3000-3029/velodyne_points/data";
-  if (!std::filesystem::is_directory(dir))
-    GTEST_SKIP() << dir << " not found";
-  const auto ds = io::ScanFolderDataset::open(dir);
+  const auto ds = kitti360();
+  if (!ds)
+    GTEST_SKIP() << kKitti360 << " not found";
   EXPECT_EQ(ds->info().sweep.stamp, io::SweepTiming::Stamp::Middle);
   const io::Frame f = ds->frame(0);
   std::string source;
@@ -291,14 +301,12 @@ TEST(Deskew, AzimuthTimesOfKitti360IncreaseOverEachRing)
 }
 
 // The KITTI-360 sweep's times and its deskew are the same bits with one thread and
-// with several (each thread keeps its own last pose; no shared state).
+// with several (the poses are tabled before the parallel loop; no shared state).
 TEST(Deskew, ThreadCountDoesNotChangeTimesOrPoints)
 {
-  const std::string dir = std::string(PPI_SHARED_DATA_DIR)
-                          + "/kitti360_0000_3000-3029/velodyne_points/data";
-  if (!std::filesystem::is_directory(dir))
-    GTEST_SKIP() << dir << " not found";
-  const auto ds = io::ScanFolderDataset::open(dir);
+  const auto ds = kitti360();
+  if (!ds)
+    GTEST_SKIP() << kKitti360 << " not found";
   const io::Frame f = ds->frame(0);
   Parallelism serial, threads;
   serial.threads = 1;
@@ -329,11 +337,9 @@ TEST(Deskew, ThreadCountDoesNotChangeTimesOrPoints)
 // one too), and one time for all points gives that time's pose.
 TEST(Deskew, InterpolatedPosesMatchTheExactDeskew)
 {
-  const std::string dir = std::string(PPI_SHARED_DATA_DIR)
-                          + "/kitti360_0000_3000-3029/velodyne_points/data";
-  if (!std::filesystem::is_directory(dir))
-    GTEST_SKIP() << dir << " not found";
-  const auto ds = io::ScanFolderDataset::open(dir);
+  const auto ds = kitti360();
+  if (!ds)
+    GTEST_SKIP() << kKitti360 << " not found";
   const io::Frame f = ds->frame(0);
   std::string source;
   std::vector<float> t = mp::framePointTimes(f, source);
