@@ -261,9 +261,9 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
   // D1 at the edges of short time bins, linearly interpolated in between: a dense
   // sweep has a time per point (HDL-64E: 120k), and the exponential of each cost more
   // than the rest of the deskew. The interpolation's error is about h^2 w^2 |p| / 8
-  // (h the bin, w the angular rate): below 1e-6 m at 100 m for bins of 20 us turning
-  // at 1 rad/s, far below the float coordinates' resolution there. Bins of at most
-  // kBin, at most one per 8 points.
+  // (h the bin, w the angular rate): 5e-9 m at 100 m for bins of 20 us turning at
+  // 1 rad/s, far below the float coordinates' resolution there (8e-6 m). Bins of at
+  // most kBin, at most one per 8 points.
   constexpr double kBin = 2e-5;
   double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo;
   for (const float t : times)
@@ -271,8 +271,8 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
       t_lo = std::min(t_lo, static_cast<double>(t));
       t_hi = std::max(t_hi, static_cast<double>(t));
     }
-  // poses[k] = D1 at t_lo + k (t_hi - t_lo) / bins; one pose when every time is the
-  // same (bins = 0), none when no time is finite.
+  // poses[k] = D1 at t_lo + k (t_hi - t_lo) / bins; one pose when every finite time is
+  // the same (bins = 0), none when no time is finite.
   std::vector<Eigen::Matrix<double, 3, 4>> poses;
   double inv_h = 0.0;
   std::ptrdiff_t bins = 0;
@@ -297,7 +297,7 @@ deskewScan(pcl::PointCloud<pcl::PointXYZI>& scan,
     const Eigen::Vector4d h(p.x, p.y, p.z, 1.0);
     Eigen::Vector3d q;
     if (!std::isfinite(times[i])) {
-      q = sweepPose(motion, static_cast<double>(times[i])).matrix().topRows<3>() * h;
+      q.setConstant(std::numeric_limits<double>::quiet_NaN()); // no pose at no time
     } else if (bins == 0) {
       q = poses[0] * h; // D2
     } else {

@@ -100,6 +100,13 @@ LocalMap::hasPointWithin(const Eigen::Vector3f& p,
                          std::uint32_t first,
                          VoxelLookups* cache) const
 {
+  const float r2 = radius * radius;
+  // Consecutive scan points are often centimetres apart (a dense sweep's rings): the
+  // map point that covered the last one then covers this one too (any point within the
+  // radius gives the same answer), and no voxel is computed or looked up.
+  if (cache && cache->last_cover != kNoPoint && cache->last_cover >= first
+      && (xyz_[cache->last_cover] - p).squaredNorm() < r2)
+    return true;
   // Map points are chained per target voxel: look in every voxel the ball
   // touches (one to eight when radius <= target_leaf / 2), p's own first (where a
   // point within the radius most likely is; the answer does not depend on the order).
@@ -107,13 +114,6 @@ LocalMap::hasPointWithin(const Eigen::Vector3f& p,
   const Eigen::Vector3i lo = voxelCell(p - r, target_leaf_);
   const Eigen::Vector3i hi = voxelCell(p + r, target_leaf_);
   const Eigen::Vector3i own = voxelCell(p, target_leaf_);
-  const float r2 = radius * radius;
-  // Consecutive scan points are often centimetres apart (a dense sweep's rings): the
-  // map point that covered the last one then covers this one too (any point within the
-  // radius gives the same answer), and no voxel is looked up.
-  if (cache && cache->last_cover != kNoPoint && cache->last_cover >= first
-      && (xyz_[cache->last_cover] - p).squaredNorm() < r2)
-    return true;
   const auto anyWithin = [&](int ix, int iy, int iz) {
     const std::uint32_t t = findTarget(voxelKey(ix, iy, iz), cache);
     if (t == VoxelHashMap::kNone)

@@ -9,7 +9,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     ppi_add_test(test_mapper_large test_mapper_large.cpp WHOLE LIBS pcl_penalty_icp::mapper pcl_penalty_icp::sim pcl_kdtree)
   endif()
   # The mapper's modules on synthetic input and real data, one file per module.
-  ppi_add_test(test_mapper_units test_mapper_config.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree)
+  ppi_add_test(test_mapper_units test_mapper_config.cpp LIBS pcl_penalty_icp::mapper pcl_kdtree pcl_octree)
   target_sources(test_mapper_units PRIVATE
     test_local_map.cpp
     test_cut_map_tree.cpp

@@ -3,12 +3,13 @@
 #include <pcl_penalty_icp/mapper/target_point.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/octree/octree_search.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
-#include <unordered_map>
 #include <vector>
 
 namespace mp = pcl_penalty_icp::mapper;
@@ -55,26 +56,20 @@ TEST(LocalMap, EpsilonInsertionAndCut)
 // consecutive points are 1-3 cm apart (as a sweep's: the covering point of the
 // previous query is tried first): a point is inserted exactly when no map point,
 // older or inserted before it by the same call, lies within epsilon. The reference
-// is that rule, point by point, on a plain hash of epsilon cells.
+// is that rule, point by point, on PCL's octree (points added as they are accepted).
 TEST(LocalMap, EpsilonInsertionIsTheGreedyRule)
 {
   mp::MapperConfig config;
   mp::LocalMap map(config.map, config.parallelism);
   const float eps = static_cast<float>(config.map.epsilon);
-  std::vector<Eigen::Vector3f> ref;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells;
-  const auto covered = [&](const Eigen::Vector3f& p) {
-    const Eigen::Vector3i c = mp::voxelCell(p, eps);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells.find(mp::voxelKey(c.x() + dx, c.y() + dy, c.z() + dz));
-          if (it != cells.end())
-            for (const int i : it->second)
-              if ((ref[i] - p).squaredNorm() < eps * eps)
-                return true;
-        }
-    return false;
+  auto ref = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::octree::OctreePointCloudSearch<pcl::PointXYZ> octree(eps);
+  octree.setInputCloud(ref);
+  const auto covered = [&](const pcl::PointXYZ& q) {
+    pcl::Indices idx;
+    std::vector<float> d2;
+    octree.radiusSearch(q, eps, idx, d2);
+    return std::any_of(d2.begin(), d2.end(), [&](float d) { return d < eps * eps; });
   };
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> step(0.01f, 0.03f), jitter(-0.01f, 0.01f);
@@ -89,20 +84,18 @@ TEST(LocalMap, EpsilonInsertionIsTheGreedyRule)
     }
     std::size_t want = 0;
     for (const auto& q : pts) {
-      const Eigen::Vector3f p = q.getVector3fMap();
-      if (covered(p))
+      if (covered(q))
         continue;
-      cells[mp::voxelKey(mp::voxelCell(p, eps))].push_back(
-          static_cast<int>(ref.size()));
-      ref.push_back(p);
+      octree.addPointToCloud(q, ref);
       ++want;
     }
     ASSERT_EQ(map.insert(pts), want) << "sweep " << sweep;
   }
   const auto all = map.points();
-  ASSERT_EQ(all->size(), ref.size());
-  for (std::size_t i = 0; i < ref.size(); ++i)
-    ASSERT_TRUE((*all)[i].getVector3fMap() == ref[i]) << "map point " << i;
+  ASSERT_EQ(all->size(), ref->size());
+  for (std::size_t i = 0; i < ref->size(); ++i)
+    ASSERT_TRUE((*all)[i].getVector3fMap() == (*ref)[i].getVector3fMap())
+        << "map point " << i;
 }
 
 TEST(LocalMap, CompactGaussianRoundTrip)
