@@ -4,7 +4,8 @@
 //
 //   penalty_icp_pair source.pcd target.pcd -o aligned.pcd [--penalties pen.txt]
 //       [--mode plane|gaussian|g2g] [--max-distance 1.0] [--iterations 50]
-//       [--voxel 0.2] [--kernel huber --kernel-scale 3] [--guess guess.txt]
+//       [--voxel 0.2] [--kernel cauchy --kernel-scale 3 --kernel-adaptive]
+//       [--guess guess.txt]
 //
 // Penalty file: one penalty per line, '#' comments:
 //   qx qy qz  px py pz  c_xx c_xy c_xz c_yy c_yz c_zz
@@ -131,6 +132,7 @@ main(int argc, char** argv)
                                         guess_path, mode = "plane", kernel = "none";
   double max_distance = 1.0, voxel = 0.0, kernel_scale = 3.0, scale = 0.0;
   double min_inliers = 0.3;
+  bool kernel_adaptive = false;
   int iterations = 50;
   namespace ppi_app = pcl_penalty_icp::app;
   app.add_option("source", source_path, "source (scan) PCD")
@@ -153,6 +155,9 @@ main(int argc, char** argv)
   app.add_option("--kernel", kernel, "robust kernel: none, huber, cauchy, gm, welsch");
   app.add_option("--kernel-scale", kernel_scale, "robust kernel scale (sigmas)")
       ->check(ppi_app::positiveReal());
+  app.add_flag("--kernel-adaptive",
+               kernel_adaptive,
+               "widen the kernel while the residuals' spread exceeds their model");
   app.add_option("--scale", scale, "s of eq. 7 (m^-2), 0 = from the target")
       ->check(ppi_app::finiteReal(0.0));
   app.add_option("--min-inliers",
@@ -185,7 +190,9 @@ main(int argc, char** argv)
                     : mode == "gaussian"
                         ? pcl_penalty_icp::CostMode::PointToGaussian
                         : pcl_penalty_icp::CostMode::GaussianToGaussian);
-    icp.setRobustKernel({pcl_penalty_icp::parseRobustKernelType(kernel), kernel_scale});
+    icp.setRobustKernel({pcl_penalty_icp::parseRobustKernelType(kernel),
+                         kernel_scale,
+                         kernel_adaptive});
     icp.setScale(scale);
     icp.setMaxCorrespondenceDistance(max_distance);
     icp.setMaximumIterations(iterations);

@@ -34,6 +34,7 @@ struct IterationRecord
   double step_rotation = 0.0;    ///< rad, of the increment
   double step_motion = 0.0;      ///< m, RMS displacement of the source points by it
   int rank = 0;                  ///< constrained directions of the step
+  double kernel_scale = 0.0;     ///< EstimateDiagnostics::kernel_scale
 };
 
 /** \brief Drop-in replacement for pcl::IterativeClosestPoint with point-to-Gaussian

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace pcl_penalty_icp {
 
@@ -27,12 +28,27 @@ struct RobustKernel
 {
   RobustKernelType type = RobustKernelType::None;
   double scale = 3.0;
+  /// true: in each estimate the scale is multiplied by the robust spread of that
+  /// estimate's residuals when it exceeds 1 (robustSpread): while the pose is still
+  /// farther off than the residuals' own noise, every residual carries the pose error
+  /// and a kernel of a few sigmas would treat the inliers as outliers (a narrow
+  /// basin); at convergence the spread is ~1 and the kernel is `scale`. The robust
+  /// objective then changes its kernel between iterations, so the objective-rise rule
+  /// (setStopWhenObjectiveRises) compares unlike values while the scale changes.
+  bool adaptive_scale = false;
 
   /** \brief IRLS weight w(r) = rho'(r) / r, in [0, 1]. */
   double weight(double r) const;
   /** \brief The kernel's cost rho(r) (rho(r) ~ r^2 / 2 for small r). */
   double rho(double r) const;
 };
+
+/** \brief The robust spread of dimensionless residuals `r` (reordered): 1.4826 x their
+ * median for 1-D residuals (`dof` 1: the point-to-plane distance, |N(0, 1)| has median
+ * 0.6745), median / 1.538 for Mahalanobis norms of 3-D residuals (`dof` 3: chi with 3
+ * degrees of freedom). ~1 when the residuals are the model's noise; 0 when `r` is
+ * empty. */
+double robustSpread(std::vector<double>& r, int dof);
 
 /** \brief "none", "huber", "cauchy", "geman-mcclure" (or "gm"), "welsch"
  * (case-insensitive); throws std::invalid_argument otherwise. */

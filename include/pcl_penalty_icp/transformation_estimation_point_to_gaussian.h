@@ -50,7 +50,10 @@ struct EstimateDiagnostics
    * (no deflation, or Weighting::Paper) = correspondences. */
   std::size_t effective_correspondences = 0;
   std::size_t penalties = 0; ///< K
-  int rank = 0;              ///< constrained directions of the step
+  /// The robust kernel's scale in this estimate (RobustKernel::adaptive_scale widens
+  /// it while the residuals' spread exceeds their model).
+  double kernel_scale = 0.0;
+  int rank = 0; ///< constrained directions of the step
 };
 
 /** \brief TransformationEstimation for the point-to-Gaussian cost with penalties.
@@ -350,6 +353,7 @@ protected:
   mutable std::vector<NormalEquations> partial_;
   mutable std::vector<std::size_t> partial_used_;
   mutable std::vector<double> partial_objective_;
+  mutable std::vector<double> residuals_; ///< RobustKernel::adaptive_scale's pass
   /// Cell keys of the used correspondences (Information with deflation): block b
   /// writes partial_used_[b] keys from b * block on (countDistinct counts them).
   mutable std::vector<CellKey> cell_keys_;

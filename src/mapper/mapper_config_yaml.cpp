@@ -121,6 +121,8 @@ fieldList()
             [](RobustKernelType v) { return toString(v); }));
     add("icp.robust_kernel.scale",
         value([](auto& c) -> auto& { return c.icp.robust_kernel.scale; }));
+    add("icp.robust_kernel.adaptive_scale",
+        value([](auto& c) -> auto& { return c.icp.robust_kernel.adaptive_scale; }));
     add("icp.weighting",
         named(
             [](auto& c) -> auto& { return c.icp.weighting; },

@@ -49,6 +49,17 @@ RobustKernel::rho(double r) const
   return 0.5 * r * r;
 }
 
+double
+robustSpread(std::vector<double>& r, int dof)
+{
+  if (r.empty())
+    return 0.0;
+  const auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  // Medians of |N(0, 1)| (0.6745) and of chi with 3 degrees of freedom (1.538).
+  return *mid / (dof == 3 ? 1.5382 : 0.67449);
+}
+
 RobustKernelType
 parseRobustKernelType(const std::string& name)
 {

@@ -375,6 +375,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
       rec.penalty_cost = d.penalty_cost;
       rec.objective = d.objective;
       rec.rank = d.rank;
+      rec.kernel_scale = d.kernel_scale;
       final_hessian_ = d.hessian;
       final_hessian_centre_ = d.centre;
     }

@@ -129,6 +129,67 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
   const bool deflate = information && information_.correlation_length > 0.0;
   const double cell_size = information_.correlation_length;
   const double sqrt_s = std::sqrt(scale_);
+  // W^-1 of a correspondence in the Gaussian modes (eq. 3; under Information the scan
+  // point's range noise added to the target's Gaussian).
+  const auto gaussianInformation = [&](const Pair& pr, const PointGaussian& g) {
+    const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
+    if (mode_ == CostMode::GaussianToGaussian) {
+      // W = Sigma_q + R Sigma_p R^T (eq. 3), both positive definite; the same under
+      // Information (Sigma_p already carries the scan's noise).
+      Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
+      if (source_gaussians_
+          && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
+          && (*source_gaussians_)[pr.src].valid)
+        Sp = (*source_gaussians_)[pr.src].covariance();
+      return Eigen::Matrix3d(
+          (g.covariance() + R_abs * Sp * R_abs.transpose()).inverse());
+    }
+    if (information) // W = Sigma_q + sigma_r^2 I
+      return Eigen::Matrix3d(N
+                             * (g.eigenvalues.cast<double>().array() + range_var)
+                                   .inverse()
+                                   .matrix()
+                                   .asDiagonal()
+                             * N.transpose());
+    return Eigen::Matrix3d(N * g.eigenvalues.cast<double>().cwiseInverse().asDiagonal()
+                           * N.transpose());
+  };
+  // Point-to-plane: 1 / variance of the distance to the target's plane. Paper, eq. 7:
+  // s. Information: 1 / (l1 + sigma_r^2), the target point's thickness plus the range
+  // noise of the scan point.
+  const auto planeInformation = [&](const PointGaussian& g) {
+    return information ? 1.0 / (static_cast<double>(g.eigenvalues(0)) + range_var)
+                       : scale_;
+  };
+  // RobustKernel::adaptive_scale: the kernel widened by the spread of this estimate's
+  // residuals (a first pass over the pairs), never narrowed.
+  RobustKernel kernel = kernel_;
+  if (kernel.adaptive_scale && kernel.type != RobustKernelType::None) {
+    residuals_.clear();
+    PointGaussian g;
+    for (const Pair& pr : pairs) {
+      if (pr.src < 0 || static_cast<std::size_t>(pr.src) >= src.size()
+          || !targetGaussian(tgt, pr.tgt, g))
+        continue;
+      if (weights_ && static_cast<std::size_t>(pr.src) < weights_->size()
+          && !((*weights_)[pr.src] > 0.0f))
+        continue;
+      const auto& qt = tgt[pr.tgt];
+      const Eigen::Vector3d e = Eigen::Vector3d(qt.x, qt.y, qt.z) - srcPoint(pr.src);
+      const double r
+          = mode_ == CostMode::PointToPlane
+                ? std::sqrt(planeInformation(g))
+                      * std::abs(g.eigenvectors.col(0).template cast<double>().dot(e))
+                : std::sqrt(e.dot(gaussianInformation(pr, g) * e));
+      if (std::isfinite(r))
+        residuals_.push_back(r);
+    }
+    const double spread
+        = robustSpread(residuals_, mode_ == CostMode::PointToPlane ? 1 : 3);
+    if (spread > 1.0)
+      kernel.scale *= spread;
+  }
+  diag.kernel_scale = kernel.scale;
   // Fixed blocks merged in order: the sum does not depend on thread scheduling.
   const auto n_pairs = static_cast<std::ptrdiff_t>(pairs.size());
   const std::ptrdiff_t block = 4096;
@@ -172,47 +233,24 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         const Eigen::Vector3d e = q - p;
         const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
         if (mode_ == CostMode::PointToPlane) {
-          // Paper, eq. 7: s w (e^T n1)^2. Information: w (e^T n1)^2 / (l1 + sigma_r^2),
-          // the variance of the target point's distance to its plane plus the range
-          // noise of the scan point.
+          // Paper, eq. 7: s w (e^T n1)^2. Information: w (e^T n1)^2 / (l1 + sigma_r^2).
           const Eigen::Vector3d n1 = N.col(0);
-          const double inv_var
-              = information ? 1.0 / (static_cast<double>(g.eigenvalues(0)) + range_var)
-                            : scale_;
+          const double inv_var = planeInformation(g);
           const double sqrt_inv_var = information ? std::sqrt(inv_var) : sqrt_s;
           const double r = sqrt_inv_var * std::abs(n1.dot(e));
-          const double w = uw * kernel_.weight(r);
+          const double w = uw * kernel.weight(r);
           if (local.addTerm(p, q, n1, w * inv_var))
-            local_objective += 2.0 * uw * kernel_.rho(r);
+            local_objective += 2.0 * uw * kernel.rho(r);
         } else {
-          Eigen::Matrix3d info; // W^-1
-          if (mode_ == CostMode::GaussianToGaussian) {
-            // W = Sigma_q + R Sigma_p R^T (eq. 3), both positive definite; the same
-            // under Information (Sigma_p already carries the scan's noise).
-            Eigen::Matrix3d Sp = source_point_variance_ * Eigen::Matrix3d::Identity();
-            if (source_gaussians_
-                && static_cast<std::size_t>(pr.src) < source_gaussians_->size()
-                && (*source_gaussians_)[pr.src].valid)
-              Sp = (*source_gaussians_)[pr.src].covariance();
-            info = (g.covariance() + R_abs * Sp * R_abs.transpose()).inverse();
-          } else if (information) // W = Sigma_q + sigma_r^2 I
-            info = N
-                   * (g.eigenvalues.cast<double>().array() + range_var)
-                         .inverse()
-                         .matrix()
-                         .asDiagonal()
-                   * N.transpose();
-          else
-            info = N * g.eigenvalues.cast<double>().cwiseInverse().asDiagonal()
-                   * N.transpose();
+          const Eigen::Matrix3d info = gaussianInformation(pr, g); // W^-1
           // eq. 3: e^T W^-1 e = sum_i (e^T n_i)^2 / l_i, the three rows at once.
           const double m2 = e.dot(info * e);
           if (!(m2 >= 0.0))
             continue; // non-finite (singular W)
-          const double w = uw * kernel_.weight(std::sqrt(m2));
+          const double w = uw * kernel.weight(std::sqrt(m2));
           if (!local.addInformationTerm(p, q, w * info))
             continue;
-          local_objective += 2.0 * uw * kernel_.rho(std::sqrt(m2));
+          local_objective += 2.0 * uw * kernel.rho(std::sqrt(m2));
         }
         if (deflate) {
           // Cells of the target point: independent of the pose, so N_eff does not

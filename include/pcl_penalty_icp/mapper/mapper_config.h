@@ -160,8 +160,8 @@ mapperInformationWeighting()
 }
 
 /** \brief The registration (PenaltyIterativeClosestPoint). YAML section `icp`, the
- * kernel as `robust_kernel: {type: huber, scale: 3}` inside it, the
- * information weighting as `information: {range_sigma: .., correlation_length: ..,
+ * kernel as `robust_kernel: {type: cauchy, scale: 3, adaptive_scale: true}` inside it,
+ * the information weighting as `information: {range_sigma: .., correlation_length: ..,
  * registration_sigma: ..}`. */
 struct IcpConfig
 {
@@ -180,7 +180,13 @@ struct IcpConfig
   bool stop_when_objective_rises = false;
   CostMode cost_mode = CostMode::PointToPlane; ///< eq. 7 (the paper's implementation)
   double scale = 0.0; ///< s of eq. 7 (m^-2); 0: 1 / plane variance of the cut map
-  RobustKernel robust_kernel{RobustKernelType::Huber, 3.0};
+  /// Cauchy (Babin, Giguere, Pomerleau, ICRA 2019), widened while the residuals'
+  /// spread exceeds their model (RobustKernel::adaptive_scale). Was Huber: a scan sees
+  /// what the map does not hold yet (the far sides of trunks passed, the frontier),
+  /// and each such return kept Huber's constant pull k toward the map already built,
+  /// so the registrations lagged (forest, one scan a second: 2.1% of the distance
+  /// against 1.0% with Cauchy, baseline). README "Robust kernel".
+  RobustKernel robust_kernel{RobustKernelType::Cauchy, 3.0, true};
   /// The point term against the penalties (weighting.h). Information (default): each
   /// correspondence with its own variance, deflated for correlation, floored at the
   /// map's blur; the paper's normalised eq. 4 stays available as Paper.
@@ -348,7 +354,7 @@ struct MovedConfigKey
 const std::vector<MovedConfigKey>& movedMapperConfigKeys();
 
 /** \brief Reads a YAML mapping of MapperConfig's sections (`scan:`, `map:`, ...,
- * `parallelism:`; `mode:` at the top; `icp: {robust_kernel: {type: huber, scale: 3}}`
+ * `parallelism:`; `mode:` at the top; `icp: {robust_kernel: {type: cauchy, scale: 3}}`
  * and `penalties: {attitude: {...}}` nested), starting from the defaults, then
  * validate(). Unknown keys (at the top or inside a section, named by their dotted key
  * such as `map.foo`; also dotted spellings such as `map.epsilon:` at the top: only the
