@@ -152,14 +152,7 @@ TEST(RobustKernelAdaptiveScale, WideWhileFarOffTheFixedKernelAtConvergence)
   const Eigen::Matrix4f T_true
       = ppi_test::makeTransform(0.0, 0.0, 0.08, {0.6, -0.4, 0.1});
   auto tgt = ppi_test::makeScene<P>(0.01, 1);
-  auto src = pcl::make_shared<pcl::PointCloud<P>>();
-  pcl::transformPointCloud(
-      *ppi_test::makeScene<P>(0.01, 2), *src, Eigen::Matrix4f(T_true.inverse()));
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-10, 10), h(0.2f, 1.2f);
-  const std::size_t n = src->size();
-  for (std::size_t i = 0; i < n / 5; ++i) // 20 % clutter hovering over the ground
-    src->push_back(P(u(rng), u(rng), h(rng)));
+  const auto src = ppi_test::clutteredScene(T_true); // 20 % clutter
   std::vector<IterationRecord> trace;
   auto align = [&](bool adaptive, const Eigen::Matrix4f& guess) {
     PenaltyIterativeClosestPoint<P, P> icp;

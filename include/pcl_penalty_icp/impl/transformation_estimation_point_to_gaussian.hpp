@@ -231,10 +231,9 @@ TransformationEstimationPointToGaussian<PointSource, PointTarget, Scalar>::accum
         if (!(uw > 0.0))
           continue;
         const Eigen::Vector3d e = q - p;
-        const Eigen::Matrix3d N = g.eigenvectors.cast<double>();
         if (mode_ == CostMode::PointToPlane) {
           // Paper, eq. 7: s w (e^T n1)^2. Information: w (e^T n1)^2 / (l1 + sigma_r^2).
-          const Eigen::Vector3d n1 = N.col(0);
+          const Eigen::Vector3d n1 = g.eigenvectors.col(0).template cast<double>();
           const double inv_var = planeInformation(g);
           const double sqrt_inv_var = information ? std::sqrt(inv_var) : sqrt_s;
           const double r = sqrt_inv_var * std::abs(n1.dot(e));
