@@ -292,10 +292,13 @@ main(int argc, char** argv)
       sim_config.motion_distortion = opt.distortion;
       if (opt.seed != 0)
         sim_config.seed = opt.seed;
-      const std::string ds_dir = opt.data + "/" + preset + "_every"
-                                 + std::to_string(opt.every) + "_seed"
-                                 + std::to_string(sim_config.seed)
-                                 + (opt.distortion ? "_distorted" : "_undistorted");
+      // --max-scans also stops the simulation: the scans after it are never mapped.
+      sim_config.max_scans = opt.max_scans;
+      const std::string ds_dir
+          = opt.data + "/" + preset + "_every" + std::to_string(opt.every) + "_seed"
+            + std::to_string(sim_config.seed)
+            + (opt.distortion ? "_distorted" : "_undistorted")
+            + (opt.max_scans > 0 ? "_first" + std::to_string(opt.max_scans) : "");
       if (!ppi::io::NativeDataset::looksLike(ds_dir)) {
         std::printf("[%s] simulating (every %d) into %s\n",
                     preset.c_str(),

@@ -29,7 +29,10 @@ fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "[install_deps] installing: ${missing[*]}"
   apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # The downloaded .deb files (1.5 GB for a fresh machine) are deleted once installed:
+  # on a CI machine short of disk they left too little room for the tests' datasets.
+  apt-get install -y -qq --no-install-recommends \
+    -o APT::Keep-Downloaded-Packages=false "${missing[@]}"
 else
   echo "[install_deps] all packages present"
 fi

@@ -47,4 +47,6 @@ foreach(mode IN LISTS modes)
     message(FATAL_ERROR "${csv}: no row for mode ${mode}")
   endif()
 endforeach()
+# The simulated dataset is not needed once the CSV is checked (keep the build tree small).
+file(REMOVE_RECURSE ${OUT}/datasets)
 message(STATUS "bench_paper_mini: ${n_modes} rows, ${n_cols} columns each")

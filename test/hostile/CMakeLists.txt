@@ -19,7 +19,7 @@ function(ppi_hostile_case name)
   add_test(NAME hostile.${name}
     COMMAND ${CMAKE_COMMAND}
       "-DCOMMAND=${cmd}" -DEXPECT_RC=${ARG_RC} "-DEXPECT_MESSAGE=${ARG_MESSAGE}"
-      -DTIMEOUT=${ARG_TIMEOUT}
+      -DTIMEOUT=${ARG_TIMEOUT} "-DSCRATCH=${scratch}"
       "-DSETUP=bash;${PPI_HOSTILE_MAKE};${PPI_HOSTILE_DIR};${scratch};${PPI_SHARED_DATA_DIR}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
   set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 300 LABELS hostile)
