@@ -2,7 +2,8 @@
 get_filename_component(PPI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 add_executable(bench_registration bench_registration.cpp)
-target_link_libraries(bench_registration PRIVATE pcl_penalty_icp::pcl_penalty_icp pcl_penalty_icp::io pcl_io pcl_filters pcl_features)
+target_link_libraries(bench_registration PRIVATE pcl_penalty_icp::pcl_penalty_icp pcl_penalty_icp::io
+  pcl_penalty_icp::app pcl_io pcl_filters pcl_features)
 target_compile_options(bench_registration PRIVATE ${PPI_WARNINGS})
 target_compile_definitions(bench_registration PRIVATE PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}")
 
@@ -63,7 +64,8 @@ endif()
 # bench_mapper: time per scan with/without the cut map, map size, bytes per point (lake).
 if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
   add_executable(bench_mapper bench_mapper.cpp)
-  target_link_libraries(bench_mapper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::sim)
+  target_link_libraries(bench_mapper PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::app
+    pcl_penalty_icp::sim)
   target_compile_options(bench_mapper PRIVATE ${PPI_WARNINGS})
 endif()
 
@@ -74,7 +76,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_eval AND TARGET pcl_
    AND TARGET CLI11::CLI11)
   add_executable(bench_real bench_real.cpp stacked_scans.cpp)
   target_link_libraries(bench_real PRIVATE pcl_penalty_icp::mapper pcl_penalty_icp::eval
-    pcl_penalty_icp::sim CLI11::CLI11)
+    pcl_penalty_icp::app pcl_penalty_icp::sim CLI11::CLI11)
   target_compile_options(bench_real PRIVATE ${PPI_WARNINGS})
   target_compile_definitions(bench_real PRIVATE PPI_SHARED_DATA_DIR="${PPI_SHARED_DATA_DIR}")
 endif()

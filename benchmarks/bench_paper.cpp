@@ -28,6 +28,7 @@
 // --no-rmax adds a `penalty-nocut` run (r_max = 0, the whole map as target) for the
 // timing comparison of the paper's cut map.
 #include "bench_format.h"
+#include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/app/sigint_stop.h>
 #include <pcl_penalty_icp/eval/map_metrics.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
@@ -212,6 +213,7 @@ using ppi_bench::fmt;
 int
 main(int argc, char** argv)
 {
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
   Options opt;
   try {
     for (int i = 1; i < argc; ++i) {

@@ -17,6 +17,7 @@
 #include "bench_format.h"
 #include "stacked_scans.h"
 
+#include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
 #include <pcl_penalty_icp/io/csv_table.h>
@@ -117,6 +118,7 @@ using ppi_bench::fmt;
 int
 main(int argc, char** argv)
 {
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
   CLI::App app{"bench_real: the mapper on the shared real sequences"};
   std::string data = PPI_SHARED_DATA_DIR, out = "bench_real_out";
   std::vector<std::string> grades{"rtk", "float", "single"};

@@ -1,13 +1,14 @@
 # Example programs: they use the libraries and hold no algorithm of their own.
 add_executable(penalty_icp_pair penalty_icp_pair.cpp)
-target_link_libraries(penalty_icp_pair PRIVATE pcl_penalty_icp::pcl_penalty_icp pcl_penalty_icp::io pcl_io pcl_filters)
+target_link_libraries(penalty_icp_pair PRIVATE pcl_penalty_icp::pcl_penalty_icp pcl_penalty_icp::io
+  pcl_penalty_icp::app pcl_io pcl_filters)
 target_compile_options(penalty_icp_pair PRIVATE ${PPI_WARNINGS})
 install(TARGETS penalty_icp_pair RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # simulate_forest: writes the simulated subarctic forest dataset (pcl_penalty_icp::sim).
 find_package(CLI11 CONFIG QUIET)
 add_executable(simulate_forest simulate_forest.cpp)
-target_link_libraries(simulate_forest PRIVATE pcl_penalty_icp::sim)
+target_link_libraries(simulate_forest PRIVATE pcl_penalty_icp::sim pcl_penalty_icp::app)
 if(TARGET CLI11::CLI11)
   target_link_libraries(simulate_forest PRIVATE CLI11::CLI11)
 endif()

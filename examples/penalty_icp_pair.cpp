@@ -18,6 +18,7 @@
 // --max-distance of the target at the final pose. Otherwise it prints why and exits 2
 // (the aligned cloud is still written, for a look).
 #include <pcl_penalty_icp/app/cli_checks.h>
+#include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/penalty_file.h>
@@ -127,6 +128,7 @@ inlierRatio(const Cloud& aligned, const Cloud::ConstPtr& target, double max_dist
 int
 main(int argc, char** argv)
 {
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
   CLI::App app{"Align two PCD files with PenaltyIterativeClosestPoint"};
   std::string source_path, target_path, output_path = "aligned.pcd", penalty_path,
                                         guess_path, mode = "plane", kernel = "none";

@@ -8,6 +8,7 @@
  * \endcode
  */
 #include <pcl_penalty_icp/app/cli_checks.h>
+#include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@
 int
 main(int argc, char** argv)
 {
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
   namespace sim = pcl_penalty_icp::sim;
   CLI::App app{"Simulate a subarctic forest dataset (RS-16 lidar, RTK GNSS, IMU)"};
   std::string preset = "mini";

@@ -28,7 +28,7 @@ function(ppi_add_test name source)
   endif()
 endfunction()
 
-foreach(module registration io sim mapper eval)
+foreach(module registration io sim mapper eval app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
