@@ -29,10 +29,16 @@ fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "[install_deps] installing: ${missing[*]}"
   apt-get update -qq
-  # The downloaded .deb files (1.5 GB for a fresh machine) are deleted once installed:
-  # on a CI machine short of disk they left too little room for the tests' datasets.
+  # The .deb files are downloaded into a folder of this run's own, deleted once they are
+  # installed (1.5 GB on a fresh machine; on a CI machine short of disk they left too
+  # little room for the tests' datasets). apt's own cache is left as it was.
+  # (APT::Keep-Downloaded-Packages=false does not do it for apt-get: tried, they stayed.)
+  debs=$(mktemp -d)
+  trap 'rm -rf "$debs"' EXIT
+  chmod 755 "$debs" && mkdir -p "$debs/partial"
   apt-get install -y -qq --no-install-recommends \
-    -o APT::Keep-Downloaded-Packages=false "${missing[@]}"
+    -o Dir::Cache::archives="$debs/" "${missing[@]}"
+  rm -rf "$debs"
 else
   echo "[install_deps] all packages present"
 fi
