@@ -8,7 +8,12 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 build=${SANITIZE_BUILD_DIR:-$here/build-sanitize}
 jobs=${JOBS:-$(nproc)}
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# Line tables only (-gline-tables-only, not -g): the sanitizers' stack traces keep their
+# files and lines, and the build tree is a fraction of the size (disk is short on some CI
+# machines).
+dbg="-O2 -gline-tables-only -DNDEBUG"
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="$dbg" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$dbg" \
   -DPython3_EXECUTABLE=/usr/bin/python3 -DPCL_PENALTY_ICP_BUILD_TESTS=ON \
   -DPCL_PENALTY_ICP_LONG_TESTS=OFF \
   -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" \

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <unistd.h>
 
 namespace pcl_penalty_icp {
@@ -10,8 +11,13 @@ namespace app {
 void
 passiveOmpWaitByDefault(char** argv)
 {
-  if (argv == nullptr || argv[0] == nullptr || std::getenv("OMP_WAIT_POLICY") != nullptr)
+  if (argv == nullptr || argv[0] == nullptr)
     return;
+  // Any setting of how idle threads wait is the user's choice: the standard one, and
+  // libgomp's and LLVM libomp's own.
+  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "KMP_BLOCKTIME"})
+    if (std::getenv(name) != nullptr)
+      return;
   // valgrind preloads its vgpreload_*.so; an exec would run the program outside it.
   const char* preload = std::getenv("LD_PRELOAD");
   if (preload != nullptr && std::strstr(preload, "vgpreload") != nullptr)

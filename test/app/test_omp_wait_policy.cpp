@@ -33,6 +33,8 @@ run(const std::string& command)
 }
 
 const std::string kProbe = OMP_WAIT_POLICY_PROBE;
+// An environment that says nothing of how idle threads wait.
+const std::string kClean = "env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT -u KMP_BLOCKTIME";
 
 std::size_t
 count(const std::string& text, const std::string& what)
@@ -51,7 +53,8 @@ std::string
 spinSetting(const std::string& out)
 {
   std::smatch m;
-  if (std::regex_search(out, m, std::regex("(GOMP_SPINCOUNT|KMP_BLOCKTIME) *= *'([^']*)'")))
+  if (std::regex_search(
+          out, m, std::regex("(GOMP_SPINCOUNT|KMP_BLOCKTIME) *= *'([^']*)'")))
     return m[2];
   return "";
 }
@@ -63,7 +66,7 @@ const std::string kShell = " sh -c 'echo shell pid=$$; exec \"$0\" \"$@\"' ";
 
 TEST(OmpWaitPolicy, UnsetBecomesPassiveInTheSameProcessWithTheSameArguments)
 {
-  const Output r = run("env -u OMP_WAIT_POLICY" + kShell + kProbe + " one 'two words' ''");
+  const Output r = run(kClean + kShell + kProbe + " one 'two words' ''");
   ASSERT_EQ(r.status, 7) << r.out;
   EXPECT_EQ(count(r.out, "main pid="), 1u) << "main ran to its end once:\n" << r.out;
   std::smatch shell, probe;
@@ -83,8 +86,7 @@ TEST(OmpWaitPolicy, UnderValgrindTheRuntimesDefaultStays)
 {
   // valgrind's preload named, not loaded (ld.so only warns): no exec, so the runtime
   // keeps its default, which spins (the check above can tell the two apart).
-  const Output r = run("env -u OMP_WAIT_POLICY LD_PRELOAD=/nonexistent/vgpreload_core.so "
-                    + kProbe);
+  const Output r = run(kClean + " LD_PRELOAD=/nonexistent/vgpreload_core.so " + kProbe);
   ASSERT_EQ(r.status, 7) << r.out;
   EXPECT_NE(r.out.find("env OMP_WAIT_POLICY=(unset)"), std::string::npos) << r.out;
   const std::string spin = spinSetting(r.out);
@@ -94,9 +96,20 @@ TEST(OmpWaitPolicy, UnderValgrindTheRuntimesDefaultStays)
 
 TEST(OmpWaitPolicy, APolicyTheEnvironmentSetsIsKept)
 {
-  const Output r = run("env OMP_WAIT_POLICY=ACTIVE" + kShell + kProbe);
+  const Output r = run(kClean + " OMP_WAIT_POLICY=ACTIVE" + kShell + kProbe);
   ASSERT_EQ(r.status, 7) << r.out;
   EXPECT_NE(r.out.find("env OMP_WAIT_POLICY=ACTIVE"), std::string::npos) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex("OMP_WAIT_POLICY *= *'ACTIVE'")))
       << r.out;
+}
+
+TEST(OmpWaitPolicy, ARuntimesOwnSpinSettingIsKept)
+{
+  // libgomp's spin count (LLVM's libomp ignores it and keeps its own default).
+  const Output r = run(kClean + " GOMP_SPINCOUNT=12345" + kShell + kProbe);
+  ASSERT_EQ(r.status, 7) << r.out;
+  EXPECT_NE(r.out.find("env OMP_WAIT_POLICY=(unset)"), std::string::npos) << r.out;
+  if (r.out.find("GOMP_SPINCOUNT") != std::string::npos) {
+    EXPECT_EQ(spinSetting(r.out), "12345") << r.out;
+  }
 }

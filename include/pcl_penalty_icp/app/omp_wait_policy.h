@@ -15,14 +15,15 @@
 namespace pcl_penalty_icp {
 namespace app {
 
-/** \brief Call first in `main`, before any thread starts. When `OMP_WAIT_POLICY` is
- * not set, sets it to PASSIVE and replaces the process by the same program with the
- * same arguments (`execv` of /proc/self/exe: same pid, signals and open files). Does
- * nothing when the variable is set (the user's choice, e.g. ACTIVE) or under valgrind
- * (whose tool the new image would leave); when the exec fails the program goes on
- * with libgomp's default. */
-void
-passiveOmpWaitByDefault(char** argv);
+/** \brief Call first in `main`, before any thread starts. When the environment says
+ * nothing of how idle threads wait, sets `OMP_WAIT_POLICY=PASSIVE` and replaces the
+ * process by the same program with the same arguments (`execv` of /proc/self/exe: same
+ * pid, signals and open files). Does nothing when `OMP_WAIT_POLICY`, `GOMP_SPINCOUNT`
+ * (libgomp) or `KMP_BLOCKTIME` (LLVM libomp) is set, which is the user's choice (e.g.
+ * `GOMP_SPINCOUNT=300000`, libgomp's default), or under valgrind (whose tool the new
+ * image would leave); when the exec fails the program goes on with the runtime's
+ * default. */
+void passiveOmpWaitByDefault(char** argv);
 
 } // namespace app
 } // namespace pcl_penalty_icp
