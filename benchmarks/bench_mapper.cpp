@@ -124,7 +124,7 @@ flatness(const Run& run, F value, double (*stat)(std::vector<double>) = median)
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   std::string preset = "lake", csv = "bench_mapper.csv", work, yaml;
   int every = 5;
   std::size_t max_scans = 0;

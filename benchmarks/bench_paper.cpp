@@ -213,7 +213,7 @@ using ppi_bench::fmt;
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   Options opt;
   try {
     for (int i = 1; i < argc; ++i) {

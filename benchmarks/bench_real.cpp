@@ -118,7 +118,7 @@ using ppi_bench::fmt;
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   CLI::App app{"bench_real: the mapper on the shared real sequences"};
   std::string data = PPI_SHARED_DATA_DIR, out = "bench_real_out";
   std::vector<std::string> grades{"rtk", "float", "single"};

@@ -194,7 +194,7 @@ runPair(const std::string& name,
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   int repeats = 5;
   std::string csv = "bench_registration.csv";
   std::string data = PPI_SHARED_DATA_DIR;

@@ -128,7 +128,7 @@ inlierRatio(const Cloud& aligned, const Cloud::ConstPtr& target, double max_dist
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   CLI::App app{"Align two PCD files with PenaltyIterativeClosestPoint"};
   std::string source_path, target_path, output_path = "aligned.pcd", penalty_path,
                                         guess_path, mode = "plane", kernel = "none";

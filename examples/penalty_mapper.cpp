@@ -33,7 +33,7 @@
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   namespace fs = std::filesystem;
   namespace mp = pcl_penalty_icp::mapper;
   namespace io = pcl_penalty_icp::io;

@@ -21,7 +21,7 @@
 int
 main(int argc, char** argv)
 {
-  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // README, "Threads"
+  pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
   namespace sim = pcl_penalty_icp::sim;
   CLI::App app{"Simulate a subarctic forest dataset (RS-16 lidar, RTK GNSS, IMU)"};
   std::string preset = "mini";

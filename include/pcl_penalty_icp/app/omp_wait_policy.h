@@ -8,7 +8,8 @@
  * spinning thread takes the core that another process (or, on a loaded machine, the
  * mapper's own next region) needs. libgomp reads `OMP_WAIT_POLICY` once, when it is
  * loaded, before `main`: the only way for a program to choose it is to run itself
- * again with the variable set. README, "Threads", has the measurements.
+ * again with the variable set. README, "Threads wait passively", has the
+ * measurements.
  */
 #pragma once
 
