@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # bench_wait_policy: penalty_mapper's time per scan under each OpenMP wait policy, on
-# an idle machine and beside CPU-bound processes, in one run (README, "Parallelism").
+# an idle machine and beside CPU-bound processes, in one run (README, "Threads wait
+# passively").
 # Policies: libgomp's default (GOMP_SPINCOUNT=300000: idle threads spin ~0.3 M turns,
 # then sleep) and PASSIVE (the programs' default: they sleep at once). Rounds alternate
 # the policies. Datasets: the simulated `mini` (one scan in 4, penalty) and the shared
@@ -49,7 +50,9 @@ datasets=(mini)
 [ -d "$kitti" ] && datasets+=(kitti360)
 echo "condition,busy_processes,policy,dataset,round,median_ms" > "$csv.tmp"
 for condition in idle loaded; do
+  n=0
   if [ $condition = loaded ]; then
+    n=$load
     [ "$load" -gt 0 ] || continue
     for _ in $(seq "$load"); do
       bash -c 'while :; do :; done' &
@@ -60,7 +63,6 @@ for condition in idle loaded; do
     for policy in default passive; do
       for d in "${datasets[@]}"; do
         ms=$(run $policy "$d")
-        n=0; [ $condition = loaded ] && n=$load
         echo "$condition,$n,$policy,$d,$r,$ms" >> "$csv.tmp"
       done
     done

@@ -34,11 +34,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   # little room for the tests' datasets). apt's own cache is left as it was.
   # (APT::Keep-Downloaded-Packages=false does not do it for apt-get: tried, they stayed.)
   debs=$(mktemp -d)
-  trap 'rm -rf "$debs"' EXIT
+  trap 'rm -rf "$debs"' EXIT # also when the install fails
   chmod 755 "$debs" && mkdir -p "$debs/partial"
   apt-get install -y -qq --no-install-recommends \
     -o Dir::Cache::archives="$debs/" "${missing[@]}"
-  rm -rf "$debs"
 else
   echo "[install_deps] all packages present"
 fi
