@@ -19,9 +19,9 @@ GaussianRefresh::GaussianRefresh(const GaussianEstimationParams& params,
 
 std::vector<std::ptrdiff_t>
 GaussianRefresh::select(const std::vector<TargetRef>& refs,
-                        const std::vector<Eigen::Vector3f>& xyz,
+                        const MapArray<Eigen::Vector3f>& xyz,
                         const ChangeCounts& changes,
-                        const std::vector<TargetPoint>& targets,
+                        const MapArray<TargetPoint>& targets,
                         std::vector<std::uint32_t>& around) const
 {
   const auto n = static_cast<std::ptrdiff_t>(refs.size());
@@ -56,9 +56,9 @@ GaussianRefresh::refresh(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                          const std::vector<TargetRef>& refs,
                          const Eigen::Vector3d& centre,
                          double radius,
-                         const std::vector<Eigen::Vector3f>& xyz,
+                         const MapArray<Eigen::Vector3f>& xyz,
                          const ChangeCounts& changes,
-                         std::vector<TargetPoint>& targets,
+                         MapArray<TargetPoint>& targets,
                          PointGaussians& out) const
 {
   const double inner = radius - params_.radius;

@@ -350,9 +350,9 @@ IncrementalCutMap::memoryBytes() const
 {
   return cloud_->points.capacity() * sizeof(pcl::PointXYZ)
          + gaussians_->capacity() * sizeof(PointGaussian) + grid_->memoryBytes()
-         + (slot_ref_.capacity() + slot_of_.capacity() + free_.capacity()
-            + fresh_.capacity() + loaded_list_.capacity() + incomplete_.capacity()
-            + pending_.capacity())
+         + slot_of_.memoryBytes()
+         + (slot_ref_.capacity() + free_.capacity() + fresh_.capacity()
+            + loaded_list_.capacity() + incomplete_.capacity() + pending_.capacity())
                * sizeof(std::uint32_t)
          + loaded_.capacity();
 }

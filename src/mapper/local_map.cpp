@@ -1,4 +1,3 @@
-#include "reserve_gently.h"
 
 #include <pcl_penalty_icp/mapper/local_map.h>
 #include <pcl_penalty_icp/omp_exception.h>
@@ -139,8 +138,6 @@ LocalMap::hasPointWithin(const Eigen::Vector3f& p,
 std::size_t
 LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
 {
-  detail::reserveGently(xyz_, points_map.size());
-  detail::reserveGently(next_, points_map.size());
   const float eps = static_cast<float>(epsilon_);
   const auto key_of = [this](std::uint32_t t) { return keyOfTarget(t); };
   std::size_t added = 0;
@@ -183,7 +180,6 @@ LocalMap::insert(const pcl::PointCloud<pcl::PointXYZ>& points_map)
     if (t == VoxelHashMap::kNone) {
       // The first point of its voxel: a new registration point.
       t = static_cast<TargetRef>(targets_.size());
-      detail::reserveGently(targets_, 1);
       TargetPoint tp;
       tp.point_and_final_ = id;
       targets_.push_back(tp);
@@ -222,10 +218,9 @@ LocalMap::updateGaussians(const pcl::PointCloud<pcl::PointXYZ>& cloud,
 std::size_t
 LocalMap::memoryBytes() const
 {
-  return xyz_.capacity() * sizeof(Eigen::Vector3f)
-         + next_.capacity() * sizeof(std::uint32_t) + target_voxels_.memoryBytes()
-         + targets_.capacity() * sizeof(TargetPoint) + tiles_.memoryBytes()
-         + changes_.memoryBytes() + new_targets_.capacity() * sizeof(TargetRef);
+  return xyz_.memoryBytes() + next_.memoryBytes() + target_voxels_.memoryBytes()
+         + targets_.memoryBytes() + tiles_.memoryBytes() + changes_.memoryBytes()
+         + new_targets_.capacity() * sizeof(TargetRef);
 }
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr
@@ -243,7 +238,7 @@ LocalMap::pointsWithNormals() const
 {
   // The Gaussians of target points not computed yet (e.g. prior mode), on a
   // copy.
-  std::vector<TargetPoint> targets = targets_;
+  MapArray<TargetPoint> targets = targets_;
   auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   std::vector<TargetRef> refs;
   gatherTarget(Eigen::Vector3d::Zero(), 0.0, *cloud, refs);
@@ -262,9 +257,9 @@ LocalMap::pointsWithNormals() const
     q.getVector3fMap() = xyz_[i];
     q.normal_x = q.normal_y = q.normal_z = q.curvature = nan;
   }
-  for (const TargetPoint& tp : targets) {
+  targets.forEach([&](const TargetPoint& tp) {
     if (!tp.valid())
-      continue;
+      return;
     const Eigen::Vector3f n = tp.normal();
     const float curvature = tp.curvature();
     for (std::uint32_t i = tp.head_; i != kNoPoint; i = next_[i]) {
@@ -274,7 +269,7 @@ LocalMap::pointsWithNormals() const
       q.normal_z = n.z();
       q.curvature = curvature;
     }
-  }
+  });
   return out;
 }
 

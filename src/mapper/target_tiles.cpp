@@ -43,8 +43,8 @@ TargetTiles::add(TargetRef ref, const Eigen::Vector3f& p)
 void
 TargetTiles::gather(const Eigen::Vector3d& centre,
                     double radius,
-                    const std::vector<Eigen::Vector3f>& xyz,
-                    const std::vector<TargetPoint>& targets,
+                    const MapArray<Eigen::Vector3f>& xyz,
+                    const MapArray<TargetPoint>& targets,
                     pcl::PointCloud<pcl::PointXYZ>& cloud,
                     std::vector<TargetRef>& refs) const
 {

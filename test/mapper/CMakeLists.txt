@@ -14,6 +14,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     test_local_map.cpp
     test_cut_map_tree.cpp
     test_target_grid.cpp
+    test_map_storage.cpp
     test_incremental_cut_map.cpp
     test_mapper_threads.cpp
     test_scan_filter.cpp

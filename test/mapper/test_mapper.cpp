@@ -231,8 +231,8 @@ TEST_F(MiniMapping, RunMapperWritesOutputsAndStopsCleanly)
   EXPECT_TRUE(fs::exists(runs_->dir / "run2" / "summary.txt"));
 }
 
-// Target: at most 48 bytes per map point (the paper: ~76). 40.7 B/point after 12
-// scans (the map's fixed costs weigh most on a small map; 25-32 on lake).
+// Target: at most 48 bytes per map point (the paper: ~76), already after 12 scans,
+// where the map's fixed costs (blocks, hash shards) weigh most (25-32 on lake).
 TEST_F(MiniMapping, MapStaysUnder48BytesPerPoint)
 {
   mp::MapperConfig config;

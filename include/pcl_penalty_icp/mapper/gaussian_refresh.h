@@ -8,6 +8,7 @@
 
 #include <pcl_penalty_icp/mapper/change_counts.h>
 #include <pcl_penalty_icp/mapper/cut_map_tree.h>
+#include <pcl_penalty_icp/mapper/map_array.h>
 #include <pcl_penalty_icp/mapper/target_point.h>
 #include <pcl_penalty_icp/parallelism.h>
 #include <pcl_penalty_icp/target_gaussians.h>
@@ -44,9 +45,9 @@ public:
                const std::vector<TargetRef>& refs,
                const Eigen::Vector3d& centre,
                double radius,
-               const std::vector<Eigen::Vector3f>& xyz,
+               const MapArray<Eigen::Vector3f>& xyz,
                const ChangeCounts& changes,
-               std::vector<TargetPoint>& targets,
+               MapArray<TargetPoint>& targets,
                PointGaussians& out) const;
 
   const GaussianEstimationParams&
@@ -59,9 +60,9 @@ private:
   /** \brief Indices into refs of the points to (re)compute; `around` gets each one's
    * count of registration points around it. */
   std::vector<std::ptrdiff_t> select(const std::vector<TargetRef>& refs,
-                                     const std::vector<Eigen::Vector3f>& xyz,
+                                     const MapArray<Eigen::Vector3f>& xyz,
                                      const ChangeCounts& changes,
-                                     const std::vector<TargetPoint>& targets,
+                                     const MapArray<TargetPoint>& targets,
                                      std::vector<std::uint32_t>& around) const;
 
   GaussianEstimationParams params_;

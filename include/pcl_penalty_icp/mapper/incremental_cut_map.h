@@ -8,6 +8,7 @@
 #pragma once
 
 #include <pcl_penalty_icp/mapper/local_map.h>
+#include <pcl_penalty_icp/mapper/map_array.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
 #include <pcl_penalty_icp/mapper/target_grid.h>
 #include <pcl_penalty_icp/target_gaussians.h>
@@ -149,11 +150,11 @@ private:
   Cloud::Ptr cloud_;
   PointGaussiansPtr gaussians_;
   TargetGrid::Ptr grid_;
-  float gaussian_reach_;               ///< m: the Gaussian radius
-  std::vector<TargetRef> slot_ref_;    ///< slot -> registration point
-  std::vector<std::uint32_t> slot_of_; ///< registration point -> slot (kNoSlot)
-  std::vector<std::uint32_t> free_;    ///< free slots, reused last-freed first
-  std::vector<char> loaded_;           ///< per tile
+  float gaussian_reach_;            ///< m: the Gaussian radius
+  std::vector<TargetRef> slot_ref_; ///< slot -> registration point
+  MapArray<std::uint32_t> slot_of_; ///< registration point -> slot (kNoSlot)
+  std::vector<std::uint32_t> free_; ///< free slots, reused last-freed first
+  std::vector<char> loaded_;        ///< per tile
   std::vector<std::uint32_t> loaded_list_;
   std::vector<std::uint32_t> incomplete_; ///< slots whose Gaussian ball is cut
   std::vector<std::uint32_t> fresh_;      ///< per slot: epoch_ when filed last insert

@@ -10,6 +10,7 @@
 #include <pcl_penalty_icp/mapper/change_counts.h>
 #include <pcl_penalty_icp/mapper/cut_map_tree.h>
 #include <pcl_penalty_icp/mapper/gaussian_refresh.h>
+#include <pcl_penalty_icp/mapper/map_array.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
 #include <pcl_penalty_icp/mapper/target_point.h>
 #include <pcl_penalty_icp/mapper/target_tiles.h>
@@ -149,10 +150,12 @@ private:
   double target_leaf_;
   Parallelism parallelism_;
   GaussianRefresh refresh_;
-  std::vector<Eigen::Vector3f> xyz_; ///< every map point
-  std::vector<std::uint32_t> next_;  ///< chain of points in the same target voxel
-  VoxelHashMap target_voxels_;       ///< target voxel -> its target point
-  std::vector<TargetPoint> targets_;
+  // The map-sized arrays grow by blocks (map_array.h) and the voxel table by shards
+  // (ShardedVoxelHashMap): no insert copies or rehashes the whole map.
+  MapArray<Eigen::Vector3f> xyz_;     ///< every map point
+  MapArray<std::uint32_t> next_;      ///< chain of points in the same target voxel
+  ShardedVoxelHashMap target_voxels_; ///< target voxel -> its target point
+  MapArray<TargetPoint> targets_;
   std::vector<TargetRef> new_targets_; ///< created by the last insert()
   TargetTiles tiles_;
   /// Registration points added per change cell (twice the Gaussian radius).

@@ -6,6 +6,7 @@
  */
 #pragma once
 
+#include <pcl_penalty_icp/mapper/map_array.h>
 #include <pcl_penalty_icp/mapper/target_point.h>
 #include <pcl_penalty_icp/mapper/voxel_hash_map.h>
 
@@ -34,8 +35,8 @@ public:
    * positions (LocalMap's map points and target points). */
   void gather(const Eigen::Vector3d& centre,
               double radius,
-              const std::vector<Eigen::Vector3f>& xyz,
-              const std::vector<TargetPoint>& targets,
+              const MapArray<Eigen::Vector3f>& xyz,
+              const MapArray<TargetPoint>& targets,
               pcl::PointCloud<pcl::PointXYZ>& cloud,
               std::vector<TargetRef>& refs) const;
 
