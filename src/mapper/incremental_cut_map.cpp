@@ -1,4 +1,3 @@
-#include "reserve_gently.h"
 
 #include <pcl_penalty_icp/mapper/incremental_cut_map.h>
 
@@ -68,9 +67,9 @@ IncrementalCutMap::addSlot(TargetRef ref, const Eigen::Vector3f& p)
     free_.pop_back();
   } else {
     s = static_cast<std::uint32_t>(cloud_->size());
-    detail::reserveGently(cloud_->points, 1);
-    detail::reserveGently(*gaussians_, 1);
-    detail::reserveGently(slot_ref_, 1);
+    spare_points_.reserveFor(cloud_->points, 1);
+    spare_gaussians_.reserveFor(*gaussians_, 1);
+    spare_refs_.reserveFor(slot_ref_, 1);
     cloud_->push_back(pcl::PointXYZ());
     gaussians_->emplace_back();
     slot_ref_.push_back(kNoSlot);
@@ -260,6 +259,11 @@ IncrementalCutMap::addInserted(LocalMap& map, const Eigen::Vector3d& sensor)
                    || (sensor - publish_centre_).norm() > publish_distance_;
   if (!pending_.empty() && due)
     publish(map, sensor);
+  // A slice of the slot arrays' next buffers: 32k slots, 2.3 MB, per scan.
+  constexpr std::size_t kSpareSlotsPerScan = 32768;
+  spare_points_.prepare(cloud_->points, kSpareSlotsPerScan);
+  spare_gaussians_.prepare(*gaussians_, kSpareSlotsPerScan);
+  spare_refs_.prepare(slot_ref_, kSpareSlotsPerScan);
 }
 
 void
@@ -350,7 +354,8 @@ IncrementalCutMap::memoryBytes() const
 {
   return cloud_->points.capacity() * sizeof(pcl::PointXYZ)
          + gaussians_->capacity() * sizeof(PointGaussian) + grid_->memoryBytes()
-         + slot_of_.memoryBytes()
+         + slot_of_.memoryBytes() + spare_points_.memoryBytes()
+         + spare_gaussians_.memoryBytes() + spare_refs_.memoryBytes()
          + (slot_ref_.capacity() + free_.capacity() + fresh_.capacity()
             + loaded_list_.capacity() + incomplete_.capacity() + pending_.capacity())
                * sizeof(std::uint32_t)

@@ -1,6 +1,8 @@
-// The map's growing storage: MapArray (blocks that never move) and
-// ShardedVoxelHashMap (shards that double one at a time) against std containers.
+// The map's growing storage: MapArray (blocks that never move),
+// ShardedVoxelHashMap (shards that double one at a time) against std containers, and
+// SpareBuffer (a contiguous vector's next buffer, prepared ahead).
 #include <pcl_penalty_icp/mapper/map_array.h>
+#include <pcl_penalty_icp/mapper/spare_buffer.h>
 #include <pcl_penalty_icp/mapper/voxel_hash_map.h>
 
 #include <gtest/gtest.h>
@@ -62,6 +64,45 @@ TEST(MapArray, ResizeGrowsWithTheValueAndShrinksFromTheEnd)
   const mp::MapArray<int> copy = a;
   EXPECT_EQ(copy.size(), 6u);
   EXPECT_EQ(copy[3], 4);
+}
+
+TEST(SpareBuffer, PreparesTheNextBufferAheadAndMovesTheVectorIntoIt)
+{
+  std::vector<double> v;
+  v.reserve(10000);
+  mp::SpareBuffer<std::vector<double>> spare;
+  for (int i = 0; i < 7000; ++i)
+    v.push_back(0.5 * i);
+  spare.prepare(v, 4000); // 70% full: nothing yet
+  EXPECT_EQ(spare.memoryBytes(), 0u);
+  for (int i = 7000; i < 8000; ++i)
+    v.push_back(0.5 * i);
+  const std::size_t next = 10000 + 5000 + 1024; // 1.5x + 1024
+  for (int call = 0; call < 4; ++call) // 4000 elements a call: all of it after 4
+    spare.prepare(v, 4000);
+  EXPECT_EQ(spare.memoryBytes(), next * sizeof(double));
+  spare.reserveFor(v, 1); // room left: nothing moves
+  EXPECT_EQ(v.capacity(), 10000u);
+  while (v.size() < v.capacity())
+    v.push_back(0.5 * static_cast<double>(v.size()));
+  spare.reserveFor(v, 1); // full: v moves into the prepared buffer
+  EXPECT_EQ(v.capacity(), next);
+  EXPECT_EQ(spare.memoryBytes(), 0u); // the spare was used, not a new reserve
+  ASSERT_EQ(v.size(), 10000u);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    ASSERT_EQ(v[i], 0.5 * static_cast<double>(i)) << i;
+}
+
+TEST(SpareBuffer, WithoutPreparationGrowsLikeAVector)
+{
+  std::vector<int> v(100, 3);
+  v.shrink_to_fit();
+  mp::SpareBuffer<std::vector<int>> spare;
+  spare.reserveFor(v, 5000); // more than 1.5x: exactly what is needed
+  EXPECT_GE(v.capacity(), 5100u);
+  EXPECT_EQ(v.size(), 100u);
+  EXPECT_EQ(v[99], 3);
+  EXPECT_EQ(spare.memoryBytes(), 0u);
 }
 
 std::size_t

@@ -10,6 +10,7 @@
 #include <pcl_penalty_icp/mapper/local_map.h>
 #include <pcl_penalty_icp/mapper/map_array.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
+#include <pcl_penalty_icp/mapper/spare_buffer.h>
 #include <pcl_penalty_icp/mapper/target_grid.h>
 #include <pcl_penalty_icp/target_gaussians.h>
 
@@ -152,6 +153,10 @@ private:
   TargetGrid::Ptr grid_;
   float gaussian_reach_;            ///< m: the Gaussian radius
   std::vector<TargetRef> slot_ref_; ///< slot -> registration point
+  // The next buffers of the slot arrays, touched a slice per scan (spare_buffer.h).
+  SpareBuffer<Cloud::VectorType> spare_points_;
+  SpareBuffer<PointGaussians> spare_gaussians_;
+  SpareBuffer<std::vector<TargetRef>> spare_refs_;
   MapArray<std::uint32_t> slot_of_; ///< registration point -> slot (kNoSlot)
   std::vector<std::uint32_t> free_; ///< free slots, reused last-freed first
   std::vector<char> loaded_;        ///< per tile
