@@ -13,6 +13,7 @@
  * over 100 ms; the last 10% of scans (after the first 50 m) at most 1.3x the first
  * 10%; at most 32 bytes per map point.
  */
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/io/native_dataset_reader.h>
@@ -125,6 +126,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   std::string preset = "lake", csv = "bench_mapper.csv", work, yaml;
   int every = 5;
   std::size_t max_scans = 0;

@@ -28,6 +28,7 @@
 // --no-rmax adds a `penalty-nocut` run (r_max = 0, the whole map as target) for the
 // timing comparison of the paper's cut map.
 #include "bench_format.h"
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/app/sigint_stop.h>
 #include <pcl_penalty_icp/eval/map_metrics.h>
@@ -214,6 +215,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   Options opt;
   try {
     for (int i = 1; i < argc; ++i) {

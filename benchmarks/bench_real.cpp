@@ -17,6 +17,7 @@
 #include "bench_format.h"
 #include "stacked_scans.h"
 
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/eval/trajectory_metrics.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
@@ -119,6 +120,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   CLI::App app{"bench_real: the mapper on the shared real sequences"};
   std::string data = PPI_SHARED_DATA_DIR, out = "bench_real_out";
   std::vector<std::string> grades{"rtk", "float", "single"};

@@ -8,6 +8,7 @@
 //                                       0: OpenMP's default)
 //                      [--only TEXT]   (only the methods whose name contains TEXT, e.g.
 //                                       to profile one; the GICP ratio then needs GICP)
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/io/cloud_io.h>
 #include <pcl_penalty_icp/io/csv_table.h>
@@ -195,6 +196,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   int repeats = 5;
   std::string csv = "bench_registration.csv";
   std::string data = PPI_SHARED_DATA_DIR;

@@ -18,6 +18,7 @@
 // --max-distance of the target at the final pose. Otherwise it prints why and exits 2
 // (the aligned cloud is still written, for a look).
 #include <pcl_penalty_icp/app/cli_checks.h>
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/io/atomic_file.h>
 #include <pcl_penalty_icp/io/cloud_io.h>
@@ -129,6 +130,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   CLI::App app{"Align two PCD files with PenaltyIterativeClosestPoint"};
   std::string source_path, target_path, output_path = "aligned.pcd", penalty_path,
                                         guess_path, mode = "plane", kernel = "none";

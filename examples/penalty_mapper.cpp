@@ -11,6 +11,7 @@
  * \endcode
  */
 #include <pcl_penalty_icp/app/cli_checks.h>
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/app/progress_display.h>
 #include <pcl_penalty_icp/app/sigint_stop.h>
@@ -34,6 +35,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   namespace fs = std::filesystem;
   namespace mp = pcl_penalty_icp::mapper;
   namespace io = pcl_penalty_icp::io;

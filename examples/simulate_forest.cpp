@@ -8,6 +8,7 @@
  * \endcode
  */
 #include <pcl_penalty_icp/app/cli_checks.h>
+#include <pcl_penalty_icp/app/malloc_policy.h>
 #include <pcl_penalty_icp/app/omp_wait_policy.h>
 #include <pcl_penalty_icp/sim/simulate_dataset.h>
 
@@ -22,6 +23,7 @@ int
 main(int argc, char** argv)
 {
   pcl_penalty_icp::app::passiveOmpWaitByDefault(argv); // before any thread
+  pcl_penalty_icp::app::keepFreedMemoryByDefault();
   namespace sim = pcl_penalty_icp::sim;
   CLI::App app{"Simulate a subarctic forest dataset (RS-16 lidar, RTK GNSS, IMU)"};
   std::string preset = "mini";

@@ -1,7 +1,8 @@
 # pcl_penalty_icp::app — the application side of the mapper for the programs
-# (penalty_mapper, the benchmarks): progress display, Ctrl-C handling and the OpenMP
-# wait policy; the mapper library itself neither draws nor touches signals.
+# (penalty_mapper, the benchmarks): progress display, Ctrl-C handling, the OpenMP
+# wait policy and the malloc policy; the mapper library itself neither draws nor touches signals.
 add_library(pcl_penalty_icp_app
+  malloc_policy.cpp
   omp_wait_policy.cpp
   progress_display.cpp
   sigint_stop.cpp
