@@ -5,7 +5,8 @@
 // baseline, crispness only. Trajectory figures from the eval library (ATE unaligned
 // and SE(3)-aligned, RPE per 10 m, end-to-end gap); crispness = plane sigma and mean
 // map entropy (0.3 m) of the raw scans stacked at each run's poses, the same points
-// for every run; cost = ms per scan (median, p99) and map points.
+// for every run; cost = ms per scan (median, p99) and map points; how the steps climb
+// in the scan frame (eval::stepElevationDeg: mean and sd, ground truth included).
 //
 //   bench_real [--data ../shared/data] [--out bench_real_out] [--grades
 //   rtk,float,single]
@@ -57,7 +58,25 @@ struct Row
   std::size_t scans = 0, map_points = 0, fallbacks = 0;
   double ate = NAN, ate_aligned = NAN, rpe10 = NAN, gap = NAN;
   double plane_sigma = NAN, entropy = NAN, ms_median = NAN, ms_p99 = NAN;
+  /// Elevation of the steps in the scan frame (eval::stepElevationDeg): mean, sd.
+  double elevation_deg = NAN, elevation_sd_deg = NAN;
 };
+
+/// Row's step elevation figures of `trajectory`.
+void
+judgeSteps(const std::vector<ppi::io::StampedPose>& trajectory, Row& row)
+{
+  const std::vector<double> e = ppi::eval::stepElevationDeg(trajectory);
+  if (e.empty())
+    return;
+  double mean = 0.0, sq = 0.0;
+  for (double x : e)
+    mean += x / static_cast<double>(e.size());
+  for (double x : e)
+    sq += (x - mean) * (x - mean);
+  row.elevation_deg = mean;
+  row.elevation_sd_deg = std::sqrt(sq / static_cast<double>(e.size()));
+}
 
 /// Trajectory figures of `est` against `gt`, and errors.csv for the plots.
 void
@@ -104,6 +123,7 @@ mapAndJudge(const ppi::io::Dataset& dataset,
   row.fallbacks = summary.fallbacks;
   std::tie(row.ms_median, row.ms_p99) = bench_real::scanTimes(run_dir + "/scans.csv");
   const auto est = ppi::io::readTum(run_dir + "/trajectory.tum");
+  judgeSteps(est, row);
   if (!gt.empty())
     judgeTrajectory(est, gt, run_dir, row);
   const auto c = stacked.judge(est, samples);
@@ -214,6 +234,7 @@ main(int argc, char** argv)
         r.mode = "ground-truth";
         r.scans = stacked->size();
         r.ate = r.ate_aligned = r.rpe10 = r.gap = 0.0;
+        judgeSteps(seq.ground_truth, r);
         const auto c = stacked->judge(seq.ground_truth, samples);
         r.plane_sigma = c.plane_sigma_m;
         r.entropy = c.entropy;
@@ -258,13 +279,16 @@ main(int argc, char** argv)
                            "ms_median",
                            "ms_p99",
                            "map_points",
-                           "fallbacks"});
+                           "fallbacks",
+                           "step_elevation_deg",
+                           "step_elevation_sd_deg"});
     std::ostringstream md;
     md << "# bench_real\n\n| sequence | grade | mode | ATE m | ATE aligned m | RPE/10 "
           "m "
           "| end gap m | plane sigma cm | entropy | ms median | ms p99 | map points | "
-          "fallbacks |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    std::printf("\n%-9s %-6s %-13s %7s %7s %7s %7s %7s %8s %7s %7s %8s %4s\n",
+          "fallbacks | step elevation deg (sd) |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    std::printf("\n%-9s %-6s %-13s %7s %7s %7s %7s %7s %8s %7s %7s %8s %4s %12s\n",
                 "sequence",
                 "grade",
                 "mode",
@@ -277,17 +301,22 @@ main(int argc, char** argv)
                 "ms_med",
                 "ms_p99",
                 "points",
-                "fb");
+                "fb",
+                "elev_deg(sd)");
     for (const Row& r : rows) {
       csv.row() << r.sequence << r.grade << r.mode << r.scans << r.ate << r.ate_aligned
                 << r.rpe10 << r.gap << r.plane_sigma << r.entropy << r.ms_median
-                << r.ms_p99 << r.map_points << r.fallbacks;
+                << r.ms_p99 << r.map_points << r.fallbacks << r.elevation_deg
+                << r.elevation_sd_deg;
+      const std::string elevation
+          = fmt(r.elevation_deg, 2) + " (" + fmt(r.elevation_sd_deg, 2) + ")";
       md << "| " << r.sequence << " | " << r.grade << " | " << r.mode << " | "
          << fmt(r.ate, 3) << " | " << fmt(r.ate_aligned, 3) << " | " << fmt(r.rpe10, 3)
          << " | " << fmt(r.gap, 3) << " | " << fmt(100 * r.plane_sigma, 2) << " | "
          << fmt(r.entropy, 3) << " | " << fmt(r.ms_median, 1) << " | "
-         << fmt(r.ms_p99, 1) << " | " << r.map_points << " | " << r.fallbacks << " |\n";
-      std::printf("%-9s %-6s %-13s %7s %7s %7s %7s %7s %8s %7s %7s %8zu %4zu\n",
+         << fmt(r.ms_p99, 1) << " | " << r.map_points << " | " << r.fallbacks << " | "
+         << elevation << " |\n";
+      std::printf("%-9s %-6s %-13s %7s %7s %7s %7s %7s %8s %7s %7s %8zu %4zu %12s\n",
                   r.sequence.c_str(),
                   r.grade.c_str(),
                   r.mode.c_str(),
@@ -300,7 +329,8 @@ main(int argc, char** argv)
                   fmt(r.ms_median, 1).c_str(),
                   fmt(r.ms_p99, 1).c_str(),
                   r.map_points,
-                  r.fallbacks);
+                  r.fallbacks,
+                  elevation.c_str());
     }
     const double elapsed
         = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start)

@@ -255,6 +255,23 @@ seriesRms(const std::vector<std::pair<double, double>>& series,
 }
 
 std::vector<double>
+stepElevationDeg(const std::vector<io::StampedPose>& trajectory, double min_step_m)
+{
+  std::vector<double> out;
+  for (std::size_t k = 0; k + 1 < trajectory.size(); ++k) {
+    const Eigen::Isometry3d& T = trajectory[k].pose;
+    const Eigen::Vector3d step
+        = T.linear().transpose()
+          * (trajectory[k + 1].pose.translation() - T.translation());
+    const double length = step.norm();
+    if (!std::isfinite(length) || length < min_step_m)
+      continue;
+    out.push_back(std::asin(std::clamp(step.z() / length, -1.0, 1.0)) * kRadToDeg);
+  }
+  return out;
+}
+
+std::vector<double>
 travelledDistance(const std::vector<io::StampedPose>& trajectory)
 {
   std::vector<Eigen::Isometry3d> poses;

@@ -1,6 +1,7 @@
 # Runs bench_real on a subset (first 6 scans, rtk, baseline + penalty) and checks its CSV:
 # a header, the ground-truth row, one row per mode and the KITTI-360 row, each with
-# every column, finite trajectory figures on nuScenes and a finite plane sigma.
+# every column, finite trajectory figures on nuScenes, a finite plane sigma and step
+# elevation.
 # Called by the bench_real_subset test.
 file(REMOVE_RECURSE ${OUT})
 execute_process(
@@ -26,6 +27,10 @@ string(REPLACE "," ";" header_fields "${header}")
 list(LENGTH header_fields n_cols)
 list(FIND header_fields ate_m ate_col)
 list(FIND header_fields plane_sigma_m sigma_col)
+list(FIND header_fields step_elevation_deg elevation_col)
+if(elevation_col LESS 0)
+  message(FATAL_ERROR "${csv}: no step_elevation_deg column")
+endif()
 list(REMOVE_AT lines 0)
 foreach(line IN LISTS lines)
   string(REPLACE "," ";" f "${line}")
@@ -36,6 +41,10 @@ foreach(line IN LISTS lines)
   list(GET f 0 seq)
   list(GET f ${ate_col} ate)
   list(GET f ${sigma_col} sigma)
+  list(GET f ${elevation_col} elevation)
+  if(NOT elevation MATCHES "^-?[0-9.e+-]+$")
+    message(FATAL_ERROR "'${line}': step elevation '${elevation}' is not a number")
+  endif()
   if(NOT sigma MATCHES "^[0-9.e+-]+$")
     message(FATAL_ERROR "'${line}': plane sigma '${sigma}' is not a number")
   endif()

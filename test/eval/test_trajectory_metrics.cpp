@@ -219,3 +219,55 @@ TEST(TrajectoryMetrics, EmptyInputsGiveZeros)
   EXPECT_EQ(eval::loopClosureGap(none, gt), 0.0);
   EXPECT_TRUE(eval::pitchErrorSeries(none, gt).empty());
 }
+
+TEST(TrajectoryMetrics, StepElevationIsTheMountTiltWhateverTheSlope)
+{
+  // A drive over a hill (the loop's vertical wave): the body points along each step,
+  // pitched with the road; the sensor is mounted 2 deg nose down. Seen in the sensor
+  // frame, every step climbs at the mount's 2 deg.
+  auto body = closedLoop();
+  for (std::size_t i = 0; i + 1 < body.size(); ++i) {
+    const Eigen::Vector3d d
+        = body[i + 1].pose.translation() - body[i].pose.translation();
+    const double yaw = std::atan2(d.y(), d.x());
+    const double road = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+    // Nose up by `road` = rotation about the body's lateral (y) axis by -road.
+    body[i].pose.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())
+                             * Eigen::AngleAxisd(-road, Eigen::Vector3d::UnitY()))
+                                .matrix();
+  }
+  body.pop_back(); // its attitude was not set
+  const Eigen::Matrix3d mount
+      = Eigen::AngleAxisd(2 * kDeg, Eigen::Vector3d::UnitY()).matrix(); // nose down
+  auto sensor = body;
+  for (auto& p : sensor)
+    p.pose.linear() = p.pose.linear() * mount;
+  const auto elevation = eval::stepElevationDeg(sensor);
+  ASSERT_EQ(elevation.size(), sensor.size() - 1);
+  for (double e : elevation)
+    EXPECT_NEAR(e, 2.0, 1e-9);
+
+  // A height drift the attitude does not show: the same poses climbing 1 cm more per
+  // metre add atan(0.01) to every step.
+  auto drifting = sensor;
+  for (std::size_t i = 0; i < drifting.size(); ++i)
+    drifting[i].pose.translation().z() += 0.01 * static_cast<double>(i);
+  const auto drifted = eval::stepElevationDeg(drifting);
+  ASSERT_EQ(drifted.size(), elevation.size());
+  double mean = 0.0;
+  for (std::size_t i = 0; i < drifted.size(); ++i)
+    mean += (drifted[i] - elevation[i]) / static_cast<double>(drifted.size());
+  // Steps are 1 m long, the extra rise 1 cm each, seen from a tilt of a few degrees.
+  EXPECT_NEAR(mean, std::atan(0.01) / kDeg, 0.02);
+
+  // At rest the direction is noise: steps under min_step_m are skipped.
+  auto resting = straightLine(5);
+  resting[2].pose.translation()
+      = resting[1].pose.translation() + Eigen::Vector3d(0.1, 0, 0.1);
+  resting[3].pose.translation()
+      = resting[2].pose.translation() + Eigen::Vector3d(1, 0, 0);
+  resting[4].pose.translation()
+      = resting[3].pose.translation() + Eigen::Vector3d(1, 0, 0);
+  EXPECT_EQ(eval::stepElevationDeg(resting).size(), 3u);
+  EXPECT_TRUE(eval::stepElevationDeg({}).empty());
+}

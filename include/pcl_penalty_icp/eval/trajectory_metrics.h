@@ -120,6 +120,19 @@ double seriesRms(const std::vector<std::pair<double, double>>& series,
                  double from_m = 0.0,
                  double to_m = 1e300);
 
+/** \brief How a trajectory's steps climb in its own scan frame: for each pair of
+ * consecutive poses at least `min_step_m` apart, the elevation (deg) of the step
+ * t_{k+1} - t_k seen in the scan frame of pose k, asin(z / |step|) with z the step's
+ * component along that frame's z axis (up for a lidar). A vehicle moves along its
+ * body, so the elevation is about the sensor's mounting tilt at every step, whatever
+ * the slope of the road: a trajectory whose attitude and translation agree keeps it
+ * constant. The mean of two trajectories of the same drive differs when one climbs
+ * more than its own attitude says (a height drift the attitude does not show), and
+ * the spread grows with attitude or height jitter. Steps shorter than `min_step_m`
+ * (at rest the direction is noise) are skipped. */
+std::vector<double> stepElevationDeg(const std::vector<io::StampedPose>& trajectory,
+                                     double min_step_m = 0.5);
+
 /** \brief Cumulative travelled distance (m) along a trajectory, one per pose. */
 std::vector<double> travelledDistance(const std::vector<io::StampedPose>& trajectory);
 
