@@ -25,6 +25,7 @@
 #include <pcl_penalty_icp/io/csv_table.h>
 #include <pcl_penalty_icp/io/native_dataset_reader.h>
 #include <pcl_penalty_icp/io/open_dataset.h>
+#include <pcl_penalty_icp/io/trajectory_plane.h>
 #include <pcl_penalty_icp/mapper/output_folder.h>
 #include <pcl_penalty_icp/mapper/run_mapper.h>
 #include <pcl_penalty_icp/sim/streams_dataset.h>
@@ -51,12 +52,17 @@ namespace {
 constexpr int kStride = 4;
 constexpr double kMinRange = 2.5;
 constexpr double kMaxRange = 60.0;
+// A ground truth whose positions lie within this RMS (m) of one plane is a 2D
+// localization's (x, y, yaw; z set to 0), not a measured 3D track.
+constexpr double kFlatWorldRms = 0.02;
 
 struct Row
 {
   std::string sequence, grade, mode;
   std::size_t scans = 0, map_points = 0, fallbacks = 0;
   double ate = NAN, ate_aligned = NAN, rpe10 = NAN, gap = NAN;
+  /// ATE split along the ground truth's plane normal (its height) and across it.
+  double ate_vertical = NAN, ate_horizontal = NAN;
   double plane_sigma = NAN, entropy = NAN, ms_median = NAN, ms_p99 = NAN;
   /// Elevation of the steps in the scan frame (eval::stepElevationDeg): mean, sd.
   double elevation_deg = NAN, elevation_sd_deg = NAN;
@@ -87,6 +93,10 @@ judgeTrajectory(const std::vector<ppi::io::StampedPose>& est,
 {
   row.ate = ppi::eval::absoluteTrajectoryError(est, gt, false).rmse_position;
   row.ate_aligned = ppi::eval::absoluteTrajectoryError(est, gt, true).rmse_position;
+  const auto split = ppi::eval::absoluteTrajectoryErrorSplit(
+      est, gt, ppi::io::fitTrajectoryPlane(gt).normal);
+  row.ate_vertical = split.rmse_along;
+  row.ate_horizontal = split.rmse_across;
   row.rpe10 = ppi::eval::relativePoseError(est, gt, 10.0).rmse_translation;
   row.gap = ppi::eval::loopClosureGap(est, gt);
   const auto dist = ppi::eval::travelledDistance(gt);
@@ -214,11 +224,25 @@ main(int argc, char** argv)
     const std::string nusc = root + "/real_nuscenes";
     fs::create_directories(nusc);
     ppi::io::writeTum(nusc + "/groundtruth.tum", seq.ground_truth);
+    // nuScenes localizes in x, y and yaw and sets z to 0 (its devkit's documentation):
+    // the ground truth's height is that assumption, not a measurement, so the fixes
+    // made from it give none. Checked on the data: a measured 3D track is never within
+    // 2 cm RMS of one plane over a drive (receiver noise alone is 1-4 cm vertically).
+    const auto plane = ppi::io::fitTrajectoryPlane(seq.ground_truth);
+    const bool flat_world = !plane.degenerate && plane.rms_m < kFlatWorldRms;
+    std::printf("[nuscenes] ground truth: positions %.1f mm RMS (max %.1f) off one "
+                "plane, tilted %.2f deg in the first scan's frame: %s\n",
+                1e3 * plane.rms_m,
+                1e3 * plane.max_m,
+                std::acos(plane.normal.z()) * 180.0 / M_PI,
+                flat_world ? "a 2D localization's, the fixes carry no height"
+                           : "measured in 3D, the fixes carry its height");
     std::unique_ptr<bench_real::StackedScans> stacked;
     for (const auto& grade : grades) {
       ppi::sim::StreamsConfig sc;
       sc.seed = seed;
       sc.gnss.grade = ppi::sim::receiverGrade(grade);
+      sc.ground_truth_height = !flat_world;
       // nuScenes LIDAR_TOP: x right, y forward; the IMU's x is the forward axis.
       sc.extrinsics.T_scan_imu.linear()
           = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -234,6 +258,7 @@ main(int argc, char** argv)
         r.mode = "ground-truth";
         r.scans = stacked->size();
         r.ate = r.ate_aligned = r.rpe10 = r.gap = 0.0;
+        r.ate_vertical = r.ate_horizontal = 0.0;
         judgeSteps(seq.ground_truth, r);
         const auto c = stacked->judge(seq.ground_truth, samples);
         r.plane_sigma = c.plane_sigma_m;
@@ -272,6 +297,8 @@ main(int argc, char** argv)
                            "scans",
                            "ate_m",
                            "ate_aligned_m",
+                           "ate_horizontal_m",
+                           "ate_vertical_m",
                            "rpe10_m",
                            "end_gap_m",
                            "plane_sigma_m",
@@ -283,54 +310,61 @@ main(int argc, char** argv)
                            "step_elevation_deg",
                            "step_elevation_sd_deg"});
     std::ostringstream md;
-    md << "# bench_real\n\n| sequence | grade | mode | ATE m | ATE aligned m | RPE/10 "
-          "m "
+    md << "# bench_real\n\n| sequence | grade | mode | ATE m | ATE aligned m | ATE "
+          "horizontal m | ATE vertical m | RPE/10 m "
           "| end gap m | plane sigma cm | entropy | ms median | ms p99 | map points | "
           "fallbacks | step elevation deg (sd) |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    std::printf("\n%-9s %-6s %-13s %7s %7s %7s %7s %7s %8s %7s %7s %8s %4s %12s\n",
-                "sequence",
-                "grade",
-                "mode",
-                "ATE",
-                "ATEal",
-                "RPE10",
-                "gap",
-                "sigma_cm",
-                "entropy",
-                "ms_med",
-                "ms_p99",
-                "points",
-                "fb",
-                "elev_deg(sd)");
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    std::printf(
+        "\n%-9s %-6s %-13s %7s %7s %7s %7s %7s %7s %7s %8s %7s %7s %8s %4s %12s\n",
+        "sequence",
+        "grade",
+        "mode",
+        "ATE",
+        "ATEal",
+        "ATEh",
+        "ATEv",
+        "RPE10",
+        "gap",
+        "sigma_cm",
+        "entropy",
+        "ms_med",
+        "ms_p99",
+        "points",
+        "fb",
+        "elev_deg(sd)");
     for (const Row& r : rows) {
       csv.row() << r.sequence << r.grade << r.mode << r.scans << r.ate << r.ate_aligned
-                << r.rpe10 << r.gap << r.plane_sigma << r.entropy << r.ms_median
-                << r.ms_p99 << r.map_points << r.fallbacks << r.elevation_deg
-                << r.elevation_sd_deg;
+                << r.ate_horizontal << r.ate_vertical << r.rpe10 << r.gap
+                << r.plane_sigma << r.entropy << r.ms_median << r.ms_p99 << r.map_points
+                << r.fallbacks << r.elevation_deg << r.elevation_sd_deg;
       const std::string elevation
           = fmt(r.elevation_deg, 2) + " (" + fmt(r.elevation_sd_deg, 2) + ")";
       md << "| " << r.sequence << " | " << r.grade << " | " << r.mode << " | "
-         << fmt(r.ate, 3) << " | " << fmt(r.ate_aligned, 3) << " | " << fmt(r.rpe10, 3)
-         << " | " << fmt(r.gap, 3) << " | " << fmt(100 * r.plane_sigma, 2) << " | "
-         << fmt(r.entropy, 3) << " | " << fmt(r.ms_median, 1) << " | "
-         << fmt(r.ms_p99, 1) << " | " << r.map_points << " | " << r.fallbacks << " | "
-         << elevation << " |\n";
-      std::printf("%-9s %-6s %-13s %7s %7s %7s %7s %7s %8s %7s %7s %8zu %4zu %12s\n",
-                  r.sequence.c_str(),
-                  r.grade.c_str(),
-                  r.mode.c_str(),
-                  fmt(r.ate, 3).c_str(),
-                  fmt(r.ate_aligned, 3).c_str(),
-                  fmt(r.rpe10, 3).c_str(),
-                  fmt(r.gap, 3).c_str(),
-                  fmt(100 * r.plane_sigma, 2).c_str(),
-                  fmt(r.entropy, 3).c_str(),
-                  fmt(r.ms_median, 1).c_str(),
-                  fmt(r.ms_p99, 1).c_str(),
-                  r.map_points,
-                  r.fallbacks,
-                  elevation.c_str());
+         << fmt(r.ate, 3) << " | " << fmt(r.ate_aligned, 3) << " | "
+         << fmt(r.ate_horizontal, 3) << " | " << fmt(r.ate_vertical, 3) << " | "
+         << fmt(r.rpe10, 3) << " | " << fmt(r.gap, 3) << " | "
+         << fmt(100 * r.plane_sigma, 2) << " | " << fmt(r.entropy, 3) << " | "
+         << fmt(r.ms_median, 1) << " | " << fmt(r.ms_p99, 1) << " | " << r.map_points
+         << " | " << r.fallbacks << " | " << elevation << " |\n";
+      std::printf(
+          "%-9s %-6s %-13s %7s %7s %7s %7s %7s %7s %7s %8s %7s %7s %8zu %4zu %12s\n",
+          r.sequence.c_str(),
+          r.grade.c_str(),
+          r.mode.c_str(),
+          fmt(r.ate, 3).c_str(),
+          fmt(r.ate_aligned, 3).c_str(),
+          fmt(r.ate_horizontal, 3).c_str(),
+          fmt(r.ate_vertical, 3).c_str(),
+          fmt(r.rpe10, 3).c_str(),
+          fmt(r.gap, 3).c_str(),
+          fmt(100 * r.plane_sigma, 2).c_str(),
+          fmt(r.entropy, 3).c_str(),
+          fmt(r.ms_median, 1).c_str(),
+          fmt(r.ms_p99, 1).c_str(),
+          r.map_points,
+          r.fallbacks,
+          elevation.c_str());
     }
     const double elapsed
         = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start)

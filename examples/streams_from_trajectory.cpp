@@ -5,7 +5,7 @@
  *
  * \code
  * streams_from_trajectory --scans ../shared/data/nuscenes_keyframes --period 0.5 \
- *     --grade float --seed 1 --out /tmp/nusc_float
+ *     --grade float --no-height --seed 1 --out /tmp/nusc_float
  * streams_from_trajectory --scans seq/velodyne --trajectory poses.txt \
  *     --calib calib_velo_to_cam.txt --grade custom --sigma-h 0.1 --sigma-v 0.2 \
  *     --tau 20 --imu ahrs --heading-offset 12 --out /tmp/seq_custom
@@ -102,12 +102,18 @@ main(int argc, char** argv)
       ->check(CLI::PositiveNumber);
   app.add_option("--sweep-start-azimuth", sweep_start_deg, "deg, where a sweep starts")
       ->check(CLI::Range(-360.0, 360.0));
+  bool no_height = false;
+  app.add_flag("--no-height",
+               no_height,
+               "the ground truth has no height (a 2D + yaw localization, e.g. "
+               "nuScenes): the fixes report none along the normal of its plane");
   app.add_flag("-q,--quiet", quiet, "no progress output");
   CLI11_PARSE(app, argc, argv);
 
   try {
     sim::StreamsConfig config;
     config.seed = seed;
+    config.ground_truth_height = !no_height;
     sim::GnssGrade g;
     if (grade == "custom") {
       if (!app.count("--sigma-h") || !app.count("--sigma-v") || !app.count("--tau"))

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace pcl_penalty_icp {
 namespace eval {
@@ -252,6 +253,33 @@ seriesRms(const std::vector<std::pair<double, double>>& series,
     ++n;
   }
   return n == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(n));
+}
+
+AteSplit
+absoluteTrajectoryErrorSplit(const std::vector<io::StampedPose>& estimate,
+                             const std::vector<io::StampedPose>& ground_truth,
+                             const Eigen::Vector3d& axis,
+                             double max_dt)
+{
+  if (!axis.allFinite() || !(axis.norm() > 0.0))
+    throw std::invalid_argument(
+        "absoluteTrajectoryErrorSplit: the axis must be a finite non-zero vector");
+  const Eigen::Vector3d a = axis.normalized();
+  AteSplit r;
+  const Matched m = match(estimate, ground_truth, max_dt);
+  r.matched = m.est.size();
+  if (m.est.empty())
+    return r;
+  double along = 0.0, across = 0.0;
+  for (std::size_t i = 0; i < m.est.size(); ++i) {
+    const Eigen::Vector3d e = m.est[i].translation() - m.gt[i].translation();
+    const double v = e.dot(a);
+    along += v * v;
+    across += (e - v * a).squaredNorm();
+  }
+  r.rmse_along = std::sqrt(along / static_cast<double>(m.est.size()));
+  r.rmse_across = std::sqrt(across / static_cast<double>(m.est.size()));
+  return r;
 }
 
 std::vector<double>

@@ -10,6 +10,7 @@ add_library(pcl_penalty_icp_io
   text_table.cpp
   csv_table.cpp
   trajectory_io.cpp
+  trajectory_plane.cpp
   cloud_io.cpp
   pcd_check.cpp
   pcd_body.cpp

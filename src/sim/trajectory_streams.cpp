@@ -1,5 +1,7 @@
 #include <pcl_penalty_icp/sim/trajectory_streams.h>
 
+#include <pcl_penalty_icp/io/trajectory_plane.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -96,6 +98,15 @@ simulateStreams(const std::vector<io::StampedPose>& T_map_scan,
       t1,
       [&](double t) { return Eigen::Vector3d(interpolatePose(T_map_scan, t) * lever); },
       {});
+  if (!config.ground_truth_height) {
+    // The plane's height is the localization's assumption, not a measurement: the
+    // fixes keep their value and report no information along its normal.
+    const Eigen::Vector3d n = io::fitTrajectoryPlane(T_map_scan).normal;
+    const Eigen::Matrix3d no_height
+        = kNoHeightSigma * kNoHeightSigma * n * n.transpose();
+    for (GnssSample& s : out.gnss)
+      s.fix.covariance += no_height;
+  }
   const ImuModel imu(config.imu, config.seed);
   const std::vector<double> stamps
       = config.imu.rate_hz > 0.0 ? imu.stamps(t0, t1) : scan_stamps;

@@ -271,3 +271,29 @@ TEST(TrajectoryMetrics, StepElevationIsTheMountTiltWhateverTheSlope)
   EXPECT_EQ(eval::stepElevationDeg(resting).size(), 3u);
   EXPECT_TRUE(eval::stepElevationDeg({}).empty());
 }
+
+TEST(TrajectoryMetrics, AteSplitSeparatesHeightFromTheRest)
+{
+  // An estimate 0.3 m above a flat ground truth and 0.04 m to its side, along a
+  // tilted up axis: the split gives each back, and their squares add to the ATE's.
+  const Eigen::Vector3d up = Eigen::Vector3d(0.02, -0.03, 1.0).normalized();
+  const Eigen::Vector3d side = up.cross(Eigen::Vector3d::UnitX()).normalized();
+  const auto gt = straightLine(20);
+  auto est = gt;
+  for (auto& p : est)
+    p.pose.translation() += 0.3 * up + 0.04 * side;
+  const auto split = eval::absoluteTrajectoryErrorSplit(est, gt, 7.0 * up);
+  EXPECT_EQ(split.matched, gt.size());
+  EXPECT_NEAR(split.rmse_along, 0.3, 1e-12);
+  EXPECT_NEAR(split.rmse_across, 0.04, 1e-12);
+  const double ate = eval::absoluteTrajectoryError(est, gt, false).rmse_position;
+  EXPECT_NEAR(split.rmse_along * split.rmse_along
+                  + split.rmse_across * split.rmse_across,
+              ate * ate,
+              1e-12);
+  EXPECT_THROW(eval::absoluteTrajectoryErrorSplit(est, gt, Eigen::Vector3d::Zero()),
+               std::invalid_argument);
+  EXPECT_THROW(eval::absoluteTrajectoryErrorSplit(est, gt, Eigen::Vector3d(NAN, 0, 1)),
+               std::invalid_argument);
+  EXPECT_EQ(eval::absoluteTrajectoryErrorSplit({}, gt, up).matched, 0u);
+}

@@ -384,3 +384,37 @@ TEST(TrajectoryStreams, KittiBinScansDeclareKittiSweepTimingPcdScansNone)
             io::SweepTiming::Stamp::None);
   fs::remove_all(kf);
 }
+
+// A ground truth from a 2D localization (flat, seen from a tilted sensor): without
+// height the fixes keep their values and their covariance in the plane, and report
+// kNoHeightSigma along the plane's normal.
+TEST(TrajectoryStreams, AGroundTruthWithoutHeightGivesFixesWithoutHeight)
+{
+  const Eigen::Matrix3d tilt
+      = Eigen::AngleAxisd(2.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).matrix();
+  auto drive = circleDrive(60.0, 0.5);
+  for (auto& p : drive) {
+    p.pose.translation().z() = 0.0; // the localization's flat world
+    p.pose = Eigen::Isometry3d(tilt) * p.pose;
+  }
+  const Eigen::Vector3d n = tilt * Eigen::Vector3d::UnitZ();
+  StreamsConfig with;
+  with.gnss.grade = receiverGrade("rtk");
+  StreamsConfig without = with;
+  without.ground_truth_height = false;
+  const auto a = simulateStreams(drive, 0.0, 60.0, with);
+  const auto b = simulateStreams(drive, 0.0, 60.0, without);
+  ASSERT_EQ(a.gnss.size(), b.gnss.size());
+  ASSERT_FALSE(a.gnss.empty());
+  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::UnitY()).normalized();
+  const Eigen::Vector3d w = n.cross(u);
+  for (std::size_t i = 0; i < a.gnss.size(); ++i) {
+    const Eigen::Matrix3d& Ca = a.gnss[i].fix.covariance;
+    const Eigen::Matrix3d& Cb = b.gnss[i].fix.covariance;
+    EXPECT_EQ(a.gnss[i].fix.position_enu, b.gnss[i].fix.position_enu);
+    EXPECT_NEAR(n.dot(Cb * n), n.dot(Ca * n) + kNoHeightSigma * kNoHeightSigma, 1e-6);
+    EXPECT_NEAR(u.dot(Cb * u), u.dot(Ca * u), 1e-9);
+    EXPECT_NEAR(w.dot(Cb * w), w.dot(Ca * w), 1e-9);
+  }
+  EXPECT_EQ(a.imu.size(), b.imu.size());
+}

@@ -60,6 +60,25 @@ AteResult absoluteTrajectoryError(const std::vector<io::StampedPose>& estimate,
                                   bool align_se3,
                                   double max_dt = kDefaultMaxStampDifference);
 
+/** \brief The unaligned ATE's position error split along an axis and across it. */
+struct AteSplit
+{
+  double rmse_along = 0.0;  ///< m, the error's component along the axis
+  double rmse_across = 0.0; ///< m, the rest (in the plane normal to the axis)
+  std::size_t matched = 0;
+};
+
+/** \brief Position errors of `estimate` against `ground_truth` (unaligned, as
+ * absoluteTrajectoryError without alignment) split along the unit `axis` and across
+ * it: with the normal of a 2D ground truth's plane (io::fitTrajectoryPlane), the
+ * height it does not measure and the horizontal error it does. rmse_along^2 +
+ * rmse_across^2 is the ATE's rmse_position^2. Throws std::invalid_argument for an
+ * axis that is not a finite non-zero vector (it is normalised). */
+AteSplit absoluteTrajectoryErrorSplit(const std::vector<io::StampedPose>& estimate,
+                                      const std::vector<io::StampedPose>& ground_truth,
+                                      const Eigen::Vector3d& axis,
+                                      double max_dt = kDefaultMaxStampDifference);
+
 /** \brief Relative pose error over segments of a given travelled length. */
 struct RpeResult
 {

@@ -11,6 +11,12 @@
  * correlation time (vertical sigma twice the horizontal for the named grades, the
  * usual VDOP / HDOP ratio).
  *
+ * A ground truth from a 2D localization (nuScenes: x, y and yaw, z set to 0) has no
+ * height to give: with `ground_truth_height = false` the fixes report none either
+ * (their covariance widened by kNoHeightSigma along the normal of the plane the
+ * ground truth lies in, io::fitTrajectoryPlane), so that no mapper takes that plane's
+ * height for a measurement of the road's.
+ *
  * \code
  * pcl_penalty_icp::sim::StreamsConfig c;
  * c.gnss.grade = pcl_penalty_icp::sim::receiverGrade("float");
@@ -38,6 +44,10 @@ namespace sim {
  * Throws std::invalid_argument naming `name` and the known grades otherwise. */
 GnssGrade receiverGrade(const std::string& name);
 
+/** \brief Sigma (m) a fix reports along the normal of a ground truth without height:
+ * no information (a scan sees tens of metres, a drive climbs a few). */
+constexpr double kNoHeightSigma = 100.0;
+
 /** \brief Everything the generator needs besides the trajectory. */
 struct StreamsConfig
 {
@@ -46,6 +56,9 @@ struct StreamsConfig
   ImuConfig imu = ImuConfig::ins(); ///< INS by default; an AHRS: ImuConfig{}
   io::Extrinsics extrinsics;        ///< T_scan_imu and the antenna lever arm
   std::uint64_t seed = 1;
+  /// False for a ground truth whose height is not measured (2D + yaw localization):
+  /// the fixes then give no height (kNoHeightSigma along its plane's normal).
+  bool ground_truth_height = true;
 
   /** \brief The GnssConfig with rtk's grade, 5 Hz, outliers and dropouts off. */
   static GnssConfig defaultGnss();
