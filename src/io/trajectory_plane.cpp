@@ -12,6 +12,9 @@ namespace {
 
 /// Spread below which the positions count as one point or one line (m).
 constexpr double kDegenerateSpread = 1e-3;
+/// A plane is fitted only when the positions spread across their line at least this
+/// many times more than off the plane.
+constexpr double kLineRatio = 10.0;
 
 } // namespace
 
@@ -42,8 +45,10 @@ fitTrajectoryPlane(const std::vector<StampedPose>& trajectory)
   if (spread(2) < kDegenerateSpread) {
     out.degenerate = true; // one point: no direction at all
     out.normal = z;
-  } else if (spread(1) < kDegenerateSpread) {
-    out.degenerate = true; // one line: the plane through it closest to horizontal
+  } else if (spread(1) < kDegenerateSpread || spread(1) < kLineRatio * spread(0)) {
+    // One line, or so nearly one that the plane's turn about it is the positions'
+    // noise: the plane through the line closest to horizontal.
+    out.degenerate = true;
     const Eigen::Vector3d d = eig.eigenvectors().col(2);
     const Eigen::Vector3d n = z - z.dot(d) * d;
     out.normal

@@ -57,6 +57,17 @@ TEST(TrajectoryPlane, AStraightLineGivesThePlaneClosestToHorizontal)
   EXPECT_NEAR(plane.normal.y(), 0.0, 1e-12);
   EXPECT_GT(plane.normal.z(), 0.99);
 
+  // Nearly straight: 2 cm of lateral wiggle and 5 mm of height noise over 50 m. A
+  // fitted plane would turn about the line with the noise; the horizontal-most one
+  // through the line is kept.
+  std::vector<StampedPose> wiggle;
+  for (int i = 0; i < 50; ++i)
+    wiggle.push_back(
+        at(Eigen::Vector3d(i, 0.02 * std::sin(0.7 * i), 0.005 * std::cos(1.3 * i))));
+  const auto nearly = fitTrajectoryPlane(wiggle);
+  EXPECT_TRUE(nearly.degenerate);
+  EXPECT_GT(nearly.normal.z(), 0.999);
+
   // A vertical line has no horizontal: x.
   std::vector<StampedPose> up;
   for (int i = 0; i < 3; ++i)

@@ -25,9 +25,11 @@ struct TrajectoryPlane
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double rms_m = 0.0; ///< RMS distance of the positions to the plane
   double max_m = 0.0; ///< largest distance
-  /// The positions span no plane (fewer than three, or on one line within 1 mm): the
-  /// normal is then the frame's z made perpendicular to the line (z itself for fewer
-  /// than two distinct positions, x for a vertical line).
+  /// The positions span no plane (fewer than three, on one line within 1 mm, or
+  /// spread across their line less than ten times as much as off any plane, so that
+  /// the plane's turn about the line would be their noise): the normal is then the
+  /// frame's z made perpendicular to the line (z itself for fewer than two distinct
+  /// positions, x for a vertical line).
   bool degenerate = false;
 };
 
