@@ -84,17 +84,18 @@ judgeSteps(const std::vector<ppi::io::StampedPose>& trajectory, Row& row)
   row.elevation_sd_deg = std::sqrt(sq / static_cast<double>(e.size()));
 }
 
-/// Trajectory figures of `est` against `gt`, and errors.csv for the plots.
+/// Trajectory figures of `est` against `gt` (`up`: the normal of gt's plane, for the
+/// ATE's split), and errors.csv for the plots.
 void
 judgeTrajectory(const std::vector<ppi::io::StampedPose>& est,
                 const std::vector<ppi::io::StampedPose>& gt,
+                const Eigen::Vector3d& up,
                 const std::string& run_dir,
                 Row& row)
 {
   row.ate = ppi::eval::absoluteTrajectoryError(est, gt, false).rmse_position;
   row.ate_aligned = ppi::eval::absoluteTrajectoryError(est, gt, true).rmse_position;
-  const auto split = ppi::eval::absoluteTrajectoryErrorSplit(
-      est, gt, ppi::io::fitTrajectoryPlane(gt).normal);
+  const auto split = ppi::eval::absoluteTrajectoryErrorSplit(est, gt, up);
   row.ate_vertical = split.rmse_along;
   row.ate_horizontal = split.rmse_across;
   row.rpe10 = ppi::eval::relativePoseError(est, gt, 10.0).rmse_translation;
@@ -107,10 +108,12 @@ judgeTrajectory(const std::vector<ppi::io::StampedPose>& est,
   e.save(run_dir + "/errors.csv");
 }
 
-/// Maps `dataset` in `mode` into run_dir and judges it.
+/// Maps `dataset` in `mode` into run_dir and judges it (against `gt`, whose plane has
+/// the normal `up`, when given).
 Row
 mapAndJudge(const ppi::io::Dataset& dataset,
             const std::vector<ppi::io::StampedPose>& gt,
+            const Eigen::Vector3d& up,
             const bench_real::StackedScans& stacked,
             const std::string& mode,
             const std::string& run_dir,
@@ -135,7 +138,7 @@ mapAndJudge(const ppi::io::Dataset& dataset,
   const auto est = ppi::io::readTum(run_dir + "/trajectory.tum");
   judgeSteps(est, row);
   if (!gt.empty())
-    judgeTrajectory(est, gt, run_dir, row);
+    judgeTrajectory(est, gt, up, run_dir, row);
   const auto c = stacked.judge(est, samples);
   row.plane_sigma = c.plane_sigma_m;
   row.entropy = c.entropy;
@@ -269,8 +272,15 @@ main(int argc, char** argv)
         std::printf("[nuscenes] %s %s\n", grade.c_str(), mode.c_str());
         std::fflush(stdout);
         const std::string run = nusc + "/" + grade + "_" + mode;
-        Row r = mapAndJudge(
-            *ds, ds->groundTruth(), *stacked, mode, run, max_scans, samples, base);
+        Row r = mapAndJudge(*ds,
+                            ds->groundTruth(),
+                            plane.normal,
+                            *stacked,
+                            mode,
+                            run,
+                            max_scans,
+                            samples,
+                            base);
         r.sequence = "nuscenes";
         r.grade = grade;
         rows.push_back(r);
@@ -285,7 +295,15 @@ main(int argc, char** argv)
       const auto ds = ppi::io::openDataset(k360);
       const bench_real::StackedScans ks(*ds, kStride, kMinRange, kMaxRange, max_scans);
       const std::string run = root + "/real_kitti360/baseline";
-      Row r = mapAndJudge(*ds, {}, ks, "baseline", run, max_scans, samples, base);
+      Row r = mapAndJudge(*ds,
+                          {},
+                          Eigen::Vector3d::UnitZ(),
+                          ks,
+                          "baseline",
+                          run,
+                          max_scans,
+                          samples,
+                          base);
       r.sequence = "kitti360";
       r.grade = "-";
       rows.push_back(r);
