@@ -10,6 +10,7 @@ add_library(pcl_penalty_icp_mapper
   accel_noise_estimator.cpp
   drift_smoother.cpp
   mahalanobis_gate.cpp
+  map_alignment.cpp
   map_anchor.cpp
   scan_filter.cpp
   voxel_hash_map.cpp

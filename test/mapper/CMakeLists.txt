@@ -22,6 +22,7 @@ if(TARGET pcl_penalty_icp_mapper AND TARGET pcl_penalty_icp_sim)
     test_pose_filter.cpp
     test_accel_noise_estimator.cpp
     test_drift_smoother.cpp
+    test_map_alignment.cpp
     test_map_anchor.cpp
     test_mapper_fallbacks.cpp
     test_mapper_drift_outputs.cpp
