@@ -181,10 +181,11 @@ main(int argc, char** argv)
       ->capture_default_str();
   std::string output_drift
       = ppi::mapper::toString(ppi::mapper::MapperConfig().prior.output_drift);
-  app.add_option("--output-drift",
-                 output_drift,
-                 "prior.output_drift of the penalty modes: none, filtered or smoothed")
-      ->check(CLI::IsMember({"none", "filtered", "smoothed"}))
+  app.add_option(
+         "--output-drift",
+         output_drift,
+         "prior.output_drift of the penalty modes: none, filtered, smoothed or rigid")
+      ->check(CLI::IsMember({"none", "filtered", "smoothed", "rigid"}))
       ->capture_default_str();
   std::string config_path;
   app.add_option(

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <sstream>
 
 namespace pcl_penalty_icp {
@@ -320,7 +321,22 @@ Mapper::process(const io::Frame& frame)
     moveMapFrame(anchor_.estimate(offset_before), prior);
   }
   prior_.update(frame_map, prior, T, registered);
-  if (output_drift_ != OutputDrift::None) {
+  if (output_drift_ == OutputDrift::Rigid) {
+    if (trajectory_.empty()) {
+      // The map frame's heading is the first scan's IMU yaw (its reported sigma) turned
+      // by the heading offset (its sigma); without an IMU it is unknown.
+      const bool yaw_known = prior.R_map_scan_imu && frame.imu
+                             && std::isfinite(frame.imu->rpy_stddev.z())
+                             && frame.imu->rpy_stddev.z() >= 0.0;
+      alignment_yaw_sigma_
+          = yaw_known ? std::hypot(frame.imu->rpy_stddev.z(), prior_.headingSigma())
+                      : std::numeric_limits<double>::infinity();
+    }
+    if (prior.gnss && registered && frame.gnss)
+      alignment_pairs_.push_back({T * extrinsics_.gnss_lever_arm_scan,
+                                  frame.gnss->position_enu,
+                                  prior.gnss->covariance + *registered});
+  } else if (output_drift_ != OutputDrift::None) {
     // o + b after this scan's measurements (invariant under moveMapFrame: o += delta,
     // b -= delta), b's covariance then and after the prediction (drift_smoother.h).
     const PoseFilter& f = prior_.filter();

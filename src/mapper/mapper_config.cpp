@@ -86,8 +86,10 @@ parseOutputDrift(const std::string& name)
     return OutputDrift::Filtered;
   if (n == "smoothed")
     return OutputDrift::Smoothed;
+  if (n == "rigid")
+    return OutputDrift::Rigid;
   throw std::invalid_argument("unknown output drift '" + name
-                              + "' (none, filtered, smoothed)");
+                              + "' (none, filtered, smoothed, rigid)");
 }
 
 std::string
@@ -98,6 +100,8 @@ toString(OutputDrift drift)
     return "filtered";
   case OutputDrift::Smoothed:
     return "smoothed";
+  case OutputDrift::Rigid:
+    return "rigid";
   default:
     return "none";
   }

@@ -21,11 +21,36 @@ Mapper::outputOffsets() const
   return o;
 }
 
+MapAlignmentFit
+Mapper::outputAlignment() const
+{
+  MapAlignmentFit fit;
+  if (output_drift_ == OutputDrift::Rigid)
+    fit = fitMapAlignment(alignment_pairs_, alignment_yaw_sigma_);
+  if (fit.pairs == 0)
+    fit.T_enu_map = Eigen::Translation3d(map_offset_);
+  return fit;
+}
+
 const std::vector<io::StampedPose>&
 Mapper::trajectory() const
 {
   if (output_drift_ == OutputDrift::None)
     return trajectory_;
+  if (output_drift_ == OutputDrift::Rigid) {
+    if (output_poses_ != trajectory_.size()
+        || output_trajectory_.size() != output_poses_) {
+      // trajectory_ holds T_map moved by the anchor's offset: T_enu = A T_map.
+      const Eigen::Isometry3d A = outputAlignment().T_enu_map;
+      output_trajectory_ = trajectory_;
+      for (auto& p : output_trajectory_) {
+        p.pose.translation() -= map_offset_;
+        p.pose = A * p.pose;
+      }
+      output_poses_ = trajectory_.size();
+    }
+    return output_trajectory_;
+  }
   if (output_drift_ == OutputDrift::Filtered) {
     // A scan's filtered offset never changes: only the poses added since are moved
     // (callers such as bench_mapper read the trajectory after every scan).
@@ -50,6 +75,22 @@ Mapper::trajectory() const
   return output_trajectory_;
 }
 
+namespace {
+
+void
+transformInPlace(pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Affine3f& A)
+{
+  pcl::transformPointCloud(cloud, cloud, A);
+}
+
+void
+transformInPlace(pcl::PointCloud<pcl::PointNormal>& cloud, const Eigen::Affine3f& A)
+{
+  pcl::transformPointCloudWithNormals(cloud, cloud, A);
+}
+
+} // namespace
+
 template <typename Cloud>
 void
 Mapper::toEnu(Cloud& cloud) const
@@ -59,6 +100,11 @@ Mapper::toEnu(Cloud& cloud) const
     if (!o.isZero(0.0f))
       for (auto& p : cloud)
         p.getVector3fMap() += o;
+    return;
+  }
+  if (output_drift_ == OutputDrift::Rigid) {
+    const Eigen::Affine3f A(outputAlignment().T_enu_map.matrix().cast<float>());
+    transformInPlace(cloud, A);
     return;
   }
   // Map points are numbered in insertion order: scan k inserted
@@ -75,7 +121,7 @@ Mapper::toEnu(Cloud& cloud) const
 pcl::PointCloud<pcl::PointNormal>::Ptr
 Mapper::mapCloud() const
 {
-  auto cloud = map_->pointsWithNormals(); // a translation leaves the normals
+  auto cloud = map_->pointsWithNormals(); // toEnu turns the normals with `rigid`
   toEnu(*cloud);
   return cloud;
 }

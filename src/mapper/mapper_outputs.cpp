@@ -51,6 +51,11 @@ RunSummary::text() const
      << "\n"
      << "map offset (e n u)   " << map_offset.x() << " " << map_offset.y() << " "
      << map_offset.z() << " m\n"
+     << "output drift         " << output_drift;
+  if (output_drift == "rigid")
+    os << " (turned " << alignment_yaw_deg << " deg, sd " << alignment_yaw_sigma_deg
+       << ", about the vertical; fitted to " << alignment_fixes << " fixes)";
+  os << "\n"
      << "elapsed              " << elapsed_s << " s\n"
      << "time per scan        median " << median_time_per_scan_ms << " ms, mean "
      << mean_time_per_scan_ms << " ms\n"
@@ -125,6 +130,11 @@ writeMapperOutputs(const Mapper& mapper,
   summary.heading_offset_known = mapper.headingOffsetKnown();
   summary.heading_offset_deg = mapper.headingOffset() * 180.0 / M_PI;
   summary.map_offset = mapper.mapOffset();
+  summary.output_drift = toString(mapper.outputDrift());
+  const MapAlignmentFit fit = mapper.outputAlignment();
+  summary.alignment_yaw_deg = fit.yaw * 180.0 / M_PI;
+  summary.alignment_yaw_sigma_deg = fit.yaw_sigma * 180.0 / M_PI;
+  summary.alignment_fixes = fit.pairs;
   std::vector<double> t;
   double sum = 0.0;
   for (const ScanReport& r : mapper.reports()) {

@@ -24,13 +24,17 @@ struct AnchorRun
 };
 
 /// The platform stands in the box at the ENU origin. The first fix is RTK float and
-/// off by its sigma (1 m on each axis); the next four are RTK fixed at the truth.
+/// off by its sigma (1 m on each axis); the next four are RTK fixed at the truth. The
+/// outputs as the anchor places them (`none`), unless `drift` says otherwise.
 AnchorRun
-runWithPoorFirstFix(double map_anchor_distance, bool expect_no_fallback = true)
+runWithPoorFirstFix(double map_anchor_distance,
+                    bool expect_no_fallback = true,
+                    mp::OutputDrift drift = mp::OutputDrift::None)
 {
   mp::MapperConfig config;
   config.mode = mp::MapperMode::PenaltyGnss;
   config.prior.map_anchor_distance = map_anchor_distance;
+  config.prior.output_drift = drift;
   mp::Mapper mapper(config, io::Extrinsics());
   io::Frame f;
   io::GnssFix fix;
@@ -71,6 +75,11 @@ TEST(Mapper, PoorFirstFixDoesNotAnchorTheMap)
   const AnchorRun first = runWithPoorFirstFix(0.0, false);
   EXPECT_GT(first.trajectory.front().pose.translation().norm(), 1.5);
   EXPECT_GT(first.map_max_x, 20.5f);
+  // The outputs placed by every accepted fix (`rigid`, the default) are on the truth
+  // even then: the four RTK fixes outweigh the float one.
+  const AnchorRun rigid = runWithPoorFirstFix(0.0, false, mp::OutputDrift::Rigid);
+  EXPECT_LT(rigid.trajectory.front().pose.translation().norm(), 0.05);
+  EXPECT_NEAR(rigid.map_max_x, 20.f, 0.05f);
 }
 
 TEST(Mapper, StartAtSpeedDoesNotMoveTheMap)

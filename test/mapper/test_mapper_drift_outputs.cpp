@@ -26,9 +26,10 @@ struct WalkRun
 
 /// A walk through the box room, 0.5 m per scan along x; the fixes (sigma 30 cm, a
 /// float fix) drift from the room by 1 cm per scan in y, as the fixes do from a map
-/// whose registrations drift.
+/// whose registrations drift, or (`turn`, rad) lie turned about the vertical through
+/// the start, as they do from a map built with a wrong heading.
 WalkRun
-walk(mp::MapperMode mode, mp::OutputDrift drift)
+walk(mp::MapperMode mode, mp::OutputDrift drift, double turn = 0.0)
 {
   mp::MapperConfig config;
   config.mode = mode;
@@ -45,7 +46,13 @@ walk(mp::MapperMode mode, mp::OutputDrift drift)
     f.scan = ppi_test::boxScan(T);
     io::GnssFix fix;
     fix.stamp = f.stamp;
-    fix.position_enu = T.translation() + Eigen::Vector3d(0.0, 0.01 * double(i), 0.0);
+    const Eigen::Vector3d start(-10.0, 0.0, 0.0);
+    fix.position_enu
+        = turn == 0.0
+              ? Eigen::Vector3d(T.translation() + Eigen::Vector3d(0.0, 0.01 * i, 0.0))
+              : Eigen::Vector3d(start
+                                + Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())
+                                      * (T.translation() - start));
     fix.covariance = Eigen::Matrix3d::Identity() * 0.09;
     f.gnss = fix;
     r.fixes.push_back(fix.position_enu);
@@ -120,15 +127,53 @@ INSTANTIATE_TEST_SUITE_P(Mapper,
                          ::testing::Values(mp::OutputDrift::Filtered,
                                            mp::OutputDrift::Smoothed));
 
+TEST(Mapper, RigidOutputsMoveTheWholeMapAsOneBody)
+{
+  // The fixes lie turned by 3 deg about the start (at the end 0.98 m off the room):
+  // the outputs turn and shift as one rigid body onto them, the map as crisp as
+  // before (every pose and point by the same motion, the normals turned with it).
+  const double turn = 3.0 * M_PI / 180.0;
+  const WalkRun none = walk(mp::MapperMode::PenaltyGnss, mp::OutputDrift::None, turn);
+  const WalkRun rigid = walk(mp::MapperMode::PenaltyGnss, mp::OutputDrift::Rigid, turn);
+  ASSERT_EQ(none.trajectory.size(), rigid.trajectory.size());
+  ASSERT_EQ(none.map->size(), rigid.map->size()); // the same registrations
+  const Eigen::Isometry3d A
+      = rigid.trajectory[0].pose * none.trajectory[0].pose.inverse();
+  const Eigen::AngleAxisd aa(A.linear());
+  EXPECT_NEAR(std::abs(aa.angle()), turn, 0.2 * turn);
+  EXPECT_GT(std::abs(aa.axis().z()), 0.999); // about the vertical
+  for (std::size_t k = 0; k < none.trajectory.size(); ++k)
+    ASSERT_TRUE((A * none.trajectory[k].pose).isApprox(rigid.trajectory[k].pose, 1e-9))
+        << "pose " << k;
+  const Eigen::Affine3f Af(A.matrix().cast<float>());
+  for (std::size_t i = 0; i < none.map->size(); ++i) {
+    ASSERT_LT((Af * (*none.map)[i].getVector3fMap() - (*rigid.map)[i].getVector3fMap())
+                  .norm(),
+              1e-3)
+        << "point " << i;
+    const auto& n0 = (*none.map_with_normals)[i];
+    const auto& n1 = (*rigid.map_with_normals)[i];
+    ASSERT_LT(
+        (Af.linear() * n0.getNormalVector3fMap() - n1.getNormalVector3fMap()).norm(),
+        1e-4)
+        << "normal " << i;
+  }
+  // The far end: about a metre off the fixes without the motion, on them with it.
+  EXPECT_GT(meanDistanceToFixes(none, 30), 0.6);
+  EXPECT_LT(meanDistanceToFixes(rigid, 30), 0.1) << meanDistanceToFixes(none, 30);
+}
+
 TEST(Mapper, OutputDriftLeavesModesWithoutFixAndRegistrationAlone)
 {
   // Baseline has no fixes in its filter, prior no registrations: nothing to correct.
   for (const auto mode : {mp::MapperMode::Baseline, mp::MapperMode::Prior}) {
     const WalkRun none = walk(mode, mp::OutputDrift::None);
-    const WalkRun moved = walk(mode, mp::OutputDrift::Smoothed);
-    ASSERT_EQ(none.trajectory.size(), moved.trajectory.size());
-    for (std::size_t k = 0; k < none.trajectory.size(); ++k)
-      EXPECT_TRUE(none.trajectory[k].pose.isApprox(moved.trajectory[k].pose, 0.0));
+    for (const auto drift : {mp::OutputDrift::Smoothed, mp::OutputDrift::Rigid}) {
+      const WalkRun moved = walk(mode, drift);
+      ASSERT_EQ(none.trajectory.size(), moved.trajectory.size());
+      for (std::size_t k = 0; k < none.trajectory.size(); ++k)
+        EXPECT_TRUE(none.trajectory[k].pose.isApprox(moved.trajectory[k].pose, 0.0));
+    }
   }
 }
 
@@ -136,6 +181,8 @@ TEST(MapperConfig, OutputDriftNames)
 {
   EXPECT_EQ(mp::parseOutputDrift("Smoothed"), mp::OutputDrift::Smoothed);
   EXPECT_EQ(mp::toString(mp::parseOutputDrift("filtered")), "filtered");
-  EXPECT_EQ(mp::toString(mp::MapperConfig().prior.output_drift), "none");
+  EXPECT_EQ(mp::parseOutputDrift("RIGID"), mp::OutputDrift::Rigid);
+  EXPECT_EQ(mp::toString(mp::OutputDrift::Rigid), "rigid");
+  EXPECT_EQ(mp::toString(mp::MapperConfig().prior.output_drift), "rigid");
   EXPECT_THROW(mp::parseOutputDrift("rtk"), std::invalid_argument);
 }

@@ -22,6 +22,7 @@
 #include <pcl_penalty_icp/mapper/drift_smoother.h>
 #include <pcl_penalty_icp/mapper/incremental_cut_map.h>
 #include <pcl_penalty_icp/mapper/local_map.h>
+#include <pcl_penalty_icp/mapper/map_alignment.h>
 #include <pcl_penalty_icp/mapper/map_anchor.h>
 #include <pcl_penalty_icp/mapper/mapper_config.h>
 #include <pcl_penalty_icp/mapper/prior.h>
@@ -99,9 +100,10 @@ public:
 
   /** \brief Poses of the scans in ENU: the map frame moved by mapOffset(), and with
    * PriorConfig::output_drift each pose by the filter's (filtered or smoothed)
-   * estimate of the map's drift at that scan. A smoothed trajectory is computed again
-   * (O(poses)) when a pose was added since the last call; a filtered one only gains
-   * the new poses. */
+   * estimate of the map's drift at that scan, or all of them by the rigid motion
+   * fitted to the accepted fixes so far (rigid, outputAlignment()). A smoothed
+   * trajectory is computed again (O(poses)) when a pose was added since the last call;
+   * a filtered one only gains the new poses. */
   const std::vector<io::StampedPose>& trajectory() const;
   /** \brief trajectory().size(), without computing a smoothed trajectory. */
   std::size_t
@@ -136,6 +138,18 @@ public:
   mapOffset() const
   {
     return map_offset_;
+  }
+  /** \brief With PriorConfig::output_drift `rigid`: the map frame's rigid motion into
+   * ENU fitted to the accepted fixes so far (A1-A3), which trajectory(), mapCloud()
+   * and mapPoints() apply; before any such fix, and in the other modes, the
+   * translation by mapOffset(). */
+  MapAlignmentFit outputAlignment() const;
+  /** \brief PriorConfig::output_drift where the mode uses it (penalty-gnss,
+   * penalty), `none` otherwise. */
+  OutputDrift
+  outputDrift() const
+  {
+    return output_drift_;
   }
   std::size_t
   mapSize() const
@@ -246,6 +260,10 @@ private:
   OutputDrift output_drift_ = OutputDrift::None;
   std::vector<DriftEstimate> drift_;
   std::vector<std::size_t> first_point_;
+  /// `rigid`: each accepted fix with its scan's registered antenna (map frame), and
+  /// how well the map frame's heading is known before any fix (rad, first scan).
+  std::vector<AlignmentPair> alignment_pairs_;
+  double alignment_yaw_sigma_ = 0.0;
   mutable std::vector<io::StampedPose> output_trajectory_; ///< trajectory() with drift
   mutable std::size_t output_poses_ = 0; ///< poses output_trajectory_ was made for
   /// Per pose, what the outputs add to a map-frame position (o, or o + b).

@@ -51,10 +51,15 @@ enum class OutputDrift {
   /// the map's drift b at that scan (p_enu = p_map + o + b): what an online user gets.
   Filtered,
   /// As Filtered with b smoothed over the whole run (drift_smoother.h, S1-S2).
-  Smoothed
+  Smoothed,
+  /// The whole map frame moved by one rigid motion (a turn about the vertical and a
+  /// translation) fitted to every accepted fix (map_alignment.h, A1-A3): ICP's map,
+  /// as crisp as `None`'s, placed by all the fixes instead of the first metres'.
+  Rigid
 };
 
-/** \brief "none", "filtered" or "smoothed"; throws std::invalid_argument otherwise. */
+/** \brief "none", "filtered", "smoothed" or "rigid"; throws std::invalid_argument
+ * otherwise. */
 OutputDrift parseOutputDrift(const std::string& name);
 std::string toString(OutputDrift drift);
 
@@ -254,12 +259,15 @@ struct PriorConfig
   /// outweigh it (one RTK fix at once). The window must stay short compared with the
   /// distance over which ICP drifts by a GNSS sigma (the shift is rigid).
   double map_anchor_distance = 50.0;
-  /// The outputs' drift correction (penalty-gnss, penalty; the other modes ignore it).
-  /// Not the default: on the real nuScenes keyframes it brings the RTK penalty ATE
-  /// from 0.205 to 0.038 m but stacks the scans at 1.94 instead of 1.28 cm (the
-  /// correction is a translation; the registrations' attitude drift stays), so the
-  /// map would no longer be as crisp as ICP's (README, "Drift-corrected outputs").
-  OutputDrift output_drift = OutputDrift::None;
+  /// Where the outputs lie in ENU (penalty-gnss, penalty; the other modes ignore it).
+  /// The default, `rigid`, moves the whole map and trajectory by one rigid motion
+  /// fitted to every accepted fix (a turn about the vertical and a translation, A1-A3),
+  /// so the map stays ICP's, as crisp as `none`: a heading offset error turns the whole
+  /// map (forest seed 2: 0.42 deg, 7 m at 400 m; penalty ATE 5.82 -> 3.33 m,
+  /// prior 4.10). `filtered` and `smoothed` move each scan by the filter's drift b:
+  /// closer to the fixes, but not rigid, so the scans stack blurrier (README,
+  /// "Drift-corrected outputs").
+  OutputDrift output_drift = OutputDrift::Rigid;
 
   /** \brief Throws std::invalid_argument naming the first bad key (`prior.*`). */
   void validate() const;

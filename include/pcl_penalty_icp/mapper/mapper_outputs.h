@@ -32,6 +32,13 @@ struct RunSummary
   double heading_offset_deg = 0.0;
   /// m, ENU: where the map frame lies (Mapper::mapOffset()).
   Eigen::Vector3d map_offset = Eigen::Vector3d::Zero();
+  /// The outputs' placement (Mapper::outputDrift()) and, for `rigid`, the fitted
+  /// turn about the vertical, its sigma and the fixes it was fitted to
+  /// (Mapper::outputAlignment()).
+  std::string output_drift = "none";
+  double alignment_yaw_deg = 0.0;
+  double alignment_yaw_sigma_deg = 0.0;
+  std::size_t alignment_fixes = 0;
   double elapsed_s = 0.0;
   double median_time_per_scan_ms = 0.0;
   double mean_time_per_scan_ms = 0.0;

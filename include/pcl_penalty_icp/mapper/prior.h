@@ -156,9 +156,11 @@ public:
     return predicted_;
   }
 
-private:
-  /** \brief rad: how far the map's heading may be from the GNSS frame's. */
+  /** \brief rad: how far the map's heading may be from the GNSS frame's (the heading
+   * offset's sigma: 0 for a true heading, 0.5 while a magnetic one is unknown). */
   double headingSigma() const;
+
+private:
   Eigen::Quaterniond mapScanFromImu(const Eigen::Quaterniond& R_world_imu) const;
 
   PriorConfig config_;
