@@ -41,7 +41,9 @@ procrustesYaw(const std::vector<Weighted>& in,
 } // namespace
 
 MapAlignmentFit
-fitMapAlignment(const std::vector<AlignmentPair>& pairs, double yaw_sigma)
+fitMapAlignment(const std::vector<AlignmentPair>& pairs,
+                double yaw_sigma,
+                double start_yaw)
 {
   MapAlignmentFit out;
   std::vector<Weighted> in;
@@ -75,7 +77,9 @@ fitMapAlignment(const std::vector<AlignmentPair>& pairs, double yaw_sigma)
   const bool turn = yaw_sigma > 0.0 && spread > 1e-3;
   const double prior_info
       = turn && std::isfinite(yaw_sigma) ? 1.0 / (yaw_sigma * yaw_sigma) : 0.0;
-  double yaw = turn ? procrustesYaw(in, w, ca, cf) : 0.0;
+  double yaw = !turn                      ? 0.0
+               : std::isfinite(start_yaw) ? start_yaw
+                                          : procrustesYaw(in, w, ca, cf);
   Eigen::Vector3d t = cf - ca;
   Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
   for (int iteration = 0; iteration < 20; ++iteration) {

@@ -25,8 +25,17 @@ MapAlignmentFit
 Mapper::outputAlignment() const
 {
   MapAlignmentFit fit;
-  if (output_drift_ == OutputDrift::Rigid)
-    fit = fitMapAlignment(alignment_pairs_, alignment_yaw_sigma_);
+  if (output_drift_ == OutputDrift::Rigid) {
+    if (alignment_fitted_ != alignment_pairs_.size()) {
+      alignment_ = fitMapAlignment(alignment_pairs_,
+                                   alignment_yaw_sigma_,
+                                   alignment_.pairs > 0
+                                       ? alignment_.yaw
+                                       : std::numeric_limits<double>::quiet_NaN());
+      alignment_fitted_ = alignment_pairs_.size();
+    }
+    fit = alignment_;
+  }
   if (fit.pairs == 0)
     fit.T_enu_map = Eigen::Translation3d(map_offset_);
   return fit;

@@ -53,8 +53,9 @@ RunSummary::text() const
      << map_offset.z() << " m\n"
      << "output drift         " << output_drift;
   if (output_drift == "rigid")
-    os << " (turned " << alignment_yaw_deg << " deg, sd " << alignment_yaw_sigma_deg
-       << ", about the vertical; fitted to " << alignment_fixes << " fixes)";
+    os << " (turned " << alignment_yaw_deg << " deg about the vertical, fitted to "
+       << alignment_fixes << " fixes; sd " << alignment_yaw_sigma_deg
+       << " deg if their errors are independent)";
   os << "\n"
      << "elapsed              " << elapsed_s << " s\n"
      << "time per scan        median " << median_time_per_scan_ms << " ms, mean "

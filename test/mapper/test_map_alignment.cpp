@@ -46,8 +46,11 @@ lTrack(double yaw, const Eigen::Vector3d& t, double sigma_h, unsigned seed = 7)
 TEST(MapAlignment, RecoversTheTurnAndTheShiftWithinItsSigma)
 {
   const Eigen::Vector3d t(3.0, -2.0, 0.5);
-  const auto fit = mp::fitMapAlignment(lTrack(0.7 * kDeg, t, 1.5), kFree);
+  const auto pairs = lTrack(0.7 * kDeg, t, 1.5);
+  const auto fit = mp::fitMapAlignment(pairs, kFree);
   EXPECT_EQ(fit.pairs, 161u);
+  // Started from another turn (the last fit's, as the mapper does), the same optimum.
+  EXPECT_NEAR(mp::fitMapAlignment(pairs, kFree, 5.0 * kDeg).yaw, fit.yaw, 1e-9);
   // 1.5 m fixes over a 160 m track: yaw to about 0.1 deg.
   EXPECT_GT(fit.yaw_sigma, 0.02 * kDeg);
   EXPECT_LT(fit.yaw_sigma, 0.3 * kDeg);

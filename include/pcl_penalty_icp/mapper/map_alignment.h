@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <limits>
 #include <vector>
 
 namespace pcl_penalty_icp {
@@ -43,15 +44,20 @@ struct MapAlignmentFit
  *      r_i = Rz(yaw) a_i + t - f_i;
  * (A2) solved by Gauss-Newton on (yaw, t) from the weighted 2-D Procrustes turn (the
  *      scalar weights 1 / trace(C_i)), about the pairs' weighted centroid;
- * (A3) yaw's variance: the (0, 0) entry of the inverse normal matrix.
+ * (A3) yaw's variance: the (0, 0) entry of the inverse normal matrix. It takes the
+ *      fixes' errors as independent: where a receiver's errors are correlated over
+ *      many fixes (tens of seconds for single and float solutions) it is optimistic.
  *
  * sigma_yaw is what the heading of the map frame is known to before any fix (the
  * IMU's yaw sigma at the first scan and the heading offset's); <= 0 keeps yaw = 0 (a
  * translation only), +inf leaves it to the fixes. A turn the fixes do not observe
  * (a single place) stays at the prior's 0. Pairs whose covariance is not finite and
- * positive-definite are skipped; none left: identity. */
+ * positive-definite are skipped; none left: identity. A finite `start_yaw` (e.g. the
+ * last fit's, for pairs that only grew) replaces the Procrustes start. */
 MapAlignmentFit fitMapAlignment(const std::vector<AlignmentPair>& pairs,
-                                double yaw_sigma);
+                                double yaw_sigma,
+                                double start_yaw
+                                = std::numeric_limits<double>::quiet_NaN());
 
 } // namespace mapper
 } // namespace pcl_penalty_icp

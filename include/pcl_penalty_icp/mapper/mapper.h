@@ -264,6 +264,10 @@ private:
   /// how well the map frame's heading is known before any fix (rad, first scan).
   std::vector<AlignmentPair> alignment_pairs_;
   double alignment_yaw_sigma_ = 0.0;
+  /// The last fit and how many pairs it had (refitted, from its turn, when new pairs
+  /// came: O(pairs) a call after new fixes, a few Gauss-Newton steps).
+  mutable MapAlignmentFit alignment_;
+  mutable std::size_t alignment_fitted_ = 0;
   mutable std::vector<io::StampedPose> output_trajectory_; ///< trajectory() with drift
   mutable std::size_t output_poses_ = 0; ///< poses output_trajectory_ was made for
   /// Per pose, what the outputs add to a map-frame position (o, or o + b).
