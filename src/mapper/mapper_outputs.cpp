@@ -52,7 +52,9 @@ RunSummary::text() const
      << "map offset (e n u)   " << map_offset.x() << " " << map_offset.y() << " "
      << map_offset.z() << " m\n"
      << "output drift         " << output_drift;
-  if (output_drift == "rigid")
+  if (output_drift == "rigid" && alignment_fixes == 0)
+    os << " (no accepted fix yet: placed by the map offset alone)";
+  else if (output_drift == "rigid")
     os << " (turned " << alignment_yaw_deg << " deg about the vertical, fitted to "
        << alignment_fixes << " fixes; sd " << alignment_yaw_sigma_deg
        << " deg if their errors are independent)";
