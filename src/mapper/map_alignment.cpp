@@ -1,4 +1,5 @@
 #include <pcl_penalty_icp/mapper/map_alignment.h>
+#include <pcl_penalty_icp/mapper/map_anchor.h>
 
 #include <Eigen/Cholesky>
 
@@ -52,12 +53,10 @@ fitMapAlignment(const std::vector<AlignmentPair>& pairs,
   Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cf = Eigen::Vector3d::Zero();
   double sw = 0.0;
   for (const AlignmentPair& p : pairs) {
-    if (!p.antenna.allFinite() || !p.fix.allFinite() || !p.covariance.allFinite())
+    Eigen::Matrix3d W;
+    if (!p.antenna.allFinite() || !p.fix.allFinite() || !informationOf(p.covariance, W))
       continue;
-    const Eigen::LLT<Eigen::Matrix3d> llt(p.covariance);
-    if (llt.info() != Eigen::Success)
-      continue;
-    in.push_back({p.antenna, p.fix, llt.solve(Eigen::Matrix3d::Identity())});
+    in.push_back({p.antenna, p.fix, W});
     w.push_back(1.0 / p.covariance.trace());
     ca += w.back() * p.antenna;
     cf += w.back() * p.fix;
@@ -97,15 +96,12 @@ fitMapAlignment(const std::vector<AlignmentPair>& pairs,
     }
     H(0, 0) += prior_info;
     g(0) += prior_info * yaw;
-    if (!turn) { // translation only
-      H.row(0).setZero();
-      H.col(0).setZero();
-      H(0, 0) = 1.0;
-      g(0) = 0.0;
-    }
-    const Eigen::LDLT<Eigen::Matrix4d> ldlt(H);
-    Eigen::Vector4d dx = ldlt.solve(-g);
-    if (ldlt.info() != Eigen::Success || !dx.allFinite())
+    Eigen::Vector4d dx = Eigen::Vector4d::Zero();
+    if (turn)
+      dx = H.ldlt().solve(-g);
+    else // translation only: one linear step
+      dx.tail<3>() = H.bottomRightCorner<3, 3>().ldlt().solve(-g.tail<3>());
+    if (!dx.allFinite())
       break;
     yaw += dx(0);
     t += dx.tail<3>();

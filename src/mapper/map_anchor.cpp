@@ -5,11 +5,8 @@
 namespace pcl_penalty_icp {
 namespace mapper {
 
-namespace {
-
-/// C^-1, or false when C is not finite and positive-definite.
 bool
-information(const Eigen::Matrix3d& covariance, Eigen::Matrix3d& out)
+informationOf(const Eigen::Matrix3d& covariance, Eigen::Matrix3d& out)
 {
   if (!covariance.allFinite())
     return false;
@@ -19,6 +16,8 @@ information(const Eigen::Matrix3d& covariance, Eigen::Matrix3d& out)
   out = llt.solve(Eigen::Matrix3d::Identity());
   return out.allFinite();
 }
+
+namespace {
 
 Eigen::Vector3d
 solve(const Eigen::Matrix3d& information, const Eigen::Vector3d& weighted)
@@ -38,7 +37,7 @@ MapAnchor::add(const Eigen::Vector3d& fix_enu,
                const Eigen::Vector3d& antenna_map)
 {
   Eigen::Matrix3d W;
-  if (!information(covariance, W) || !fix_enu.allFinite() || !antenna_map.allFinite())
+  if (!informationOf(covariance, W) || !fix_enu.allFinite() || !antenna_map.allFinite())
     return;
   information_ += W;
   weighted_ += W * (fix_enu - antenna_map);

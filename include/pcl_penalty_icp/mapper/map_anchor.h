@@ -10,6 +10,10 @@
 namespace pcl_penalty_icp {
 namespace mapper {
 
+/** \brief out = C^-1; false when C is not finite and positive-definite (the weight of
+ * a fix in the anchor's and the alignment's weighted means). */
+bool informationOf(const Eigen::Matrix3d& covariance, Eigen::Matrix3d& out);
+
 /** \brief The offset o of the map frame in ENU (p_enu = p_map + o) while the map is
  * young.
  *
