@@ -26,6 +26,7 @@ struct IterationRecord
 {
   int iteration = 0;
   std::size_t correspondences = 0; ///< after rejectors
+  std::size_t back_faces = 0;      ///< dropped by setRejectBackFaces before them
   double cost = 0.0;               ///< J (eq. 4 / 7) before the step
   double point_cost = 0.0;
   double penalty_cost = 0.0;
@@ -230,6 +231,29 @@ public:
   {
     source_weights_ = weights;
   }
+  /** \brief Drops, after each correspondence search and before the PCL rejectors, a
+   * correspondence whose target surface the source point sees from behind (default
+   * off, PCL's behaviour): the ray from the source's sensor (its `sensor_origin_`,
+   * moved by the current estimate) to the point runs along the target Gaussian's
+   * normal n1, n1 . (p - sensor) > 0. Both sides of a trunk, a car or a thin wall lie
+   * within a correspondence distance of each other; a sensor that has driven past sees
+   * the far side, and matching it to the near side pulls the scan back by the
+   * object's thickness. Needs target Gaussians whose n1 faces the side they were
+   * seen from: computePointGaussians turns n1 towards the target's `sensor_origin_`
+   * (as pcl::NormalEstimation turns normals), target normals are taken with their
+   * sign, and the mapper turns each map point's towards the sensor that inserted it.
+   * A target merged from several viewpoints with one sensor_origin_ has no such
+   * normals: leave this off for it. */
+  void
+  setRejectBackFaces(bool on)
+  {
+    reject_back_faces_ = on;
+  }
+  bool
+  getRejectBackFaces() const
+  {
+    return reject_back_faces_;
+  }
   /** \brief The stop rule of the class comment (default off, PCL's behaviour): the loop
    * ends, converged, at the first iteration whose objective is not below the previous
    * one, and the previous pose is returned. Meant for a good initial guess: far from
@@ -379,6 +403,11 @@ protected:
   typename Search::ConstPtr targetSearch();
   /** \brief Hands Gaussians, penalties and parameters to the built-in estimator. */
   void configureEstimator();
+  /** \brief setRejectBackFaces: drops from `correspondences` those whose target
+   * normal faces away from the source's sensor (`source` transformed by
+   * final_transformation_); returns how many. */
+  std::size_t rejectBackFaces(const PointCloudSource& source,
+                              pcl::Correspondences& correspondences) const;
   /** \brief Fails align(): PCL_ERROR, converged_ = false, output = guess applied. */
   void fail(PointCloudSource& output, const Matrix4& guess, const char* why);
 
@@ -413,6 +442,7 @@ protected:
   pcl::shared_ptr<const std::vector<float>> source_weights_;
   std::size_t min_target_points_ = 10;
   bool stop_when_objective_rises_ = false;
+  bool reject_back_faces_ = false;
   double step_motion_epsilon_ = 0.0;
   Matrix6d final_hessian_ = Matrix6d::Zero();
   Eigen::Vector3d final_hessian_centre_ = Eigen::Vector3d::Zero();

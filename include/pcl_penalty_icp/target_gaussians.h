@@ -64,6 +64,19 @@ PointGaussian gaussianFromNormal(const Eigen::Vector3f& normal,
                                  double normal_variance,
                                  double tangent_variance);
 
+/** \brief Turns g's normal n1 to face `viewpoint` from the point `p`
+ * (n1 . (viewpoint - p) >= 0), as pcl::flipNormalTowardsViewpoint does for a
+ * normal; n2 turns with it, so the eigenvectors stay a rotation. The Gaussian itself
+ * (its covariance) is unchanged: only the side its surface was seen from is recorded,
+ * for setRejectBackFaces. */
+void orientTowards(PointGaussian& g,
+                   const Eigen::Vector3f& p,
+                   const Eigen::Vector3f& viewpoint);
+
+/** \brief Turns g's normal n1 to agree with `normal` (n1 . normal >= 0): a
+ * recomputed Gaussian keeps the side its point was first seen from. */
+void orientLike(PointGaussian& g, const Eigen::Vector3f& normal);
+
 /** \brief The k nearest neighbours of every point of one cloud, kept from the
  * Gaussians' search. They certify a nearest-neighbour query near a known point without
  * a tree search (CorrespondenceEstimationOMP::setNeighbourGraph): the list of point j
@@ -92,8 +105,10 @@ using NeighbourGraphConstPtr = pcl::shared_ptr<const NeighbourGraph>;
 /** \brief Computes one Gaussian per point of `cloud` from its k nearest neighbours in
  * `search` (built on `cloud`), a block of points per query, in parallel with OpenMP
  * (`parallelism`: thread count, and serial below min_points_for_threads_gaussians).
- * Non-finite points get invalid ones. With `graph`, the neighbour lists are kept there
- * (only meaningful for an exact search over the whole cloud). */
+ * Non-finite points get invalid ones. Each normal n1 faces the cloud's
+ * `sensor_origin_` (orientTowards), as pcl::NormalEstimation orients normals. With
+ * `graph`, the neighbour lists are kept there (only meaningful for an exact search over
+ * the whole cloud). */
 template <typename PointT>
 void computePointGaussians(const pcl::PointCloud<PointT>& cloud,
                            const BatchSearch<PointT>& search,

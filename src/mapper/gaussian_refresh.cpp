@@ -70,6 +70,7 @@ GaussianRefresh::refresh(const pcl::PointCloud<pcl::PointXYZ>& cloud,
             ? std::nextafter(static_cast<float>(params_.radius * params_.radius),
                              std::numeric_limits<float>::infinity())
             : std::numeric_limits<float>::infinity();
+  const Eigen::Vector3f viewpoint = centre.cast<float>();
   std::vector<std::uint32_t> around;
   const std::vector<std::ptrdiff_t> todo = select(refs, xyz, changes, targets, around);
   // Their k nearest neighbours within the Gaussian radius, a block of queries per
@@ -115,7 +116,8 @@ GaussianRefresh::refresh(const pcl::PointCloud<pcl::PointXYZ>& cloud,
             Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
             Eigen::Vector4d mean;
             pcl::computeMeanAndCovarianceMatrix(cloud, idx, cov, mean);
-            const PointGaussian g = gaussianFromCovariance(cov, params_);
+            PointGaussian g = gaussianFromCovariance(cov, params_);
+            orientAsBefore(g, tp, xyz[tp.point()], viewpoint);
             tp.setGaussian(g, g.valid && found >= k);
           } else
             tp.setGaussian(PointGaussian(), false);

@@ -141,7 +141,9 @@ IncrementalCutMap::complete(const LocalMap& map, const Eigen::Vector3f& p) const
 void
 IncrementalCutMap::compute(LocalMap& map,
                            const std::vector<std::uint32_t>& slots,
-                           std::vector<std::uint32_t>* neighbours)
+                           std::vector<std::uint32_t>* neighbours,
+                           const Eigen::Vector3f& viewpoint,
+                           const std::vector<Eigen::Vector3f>* viewpoints)
 {
   const auto n = static_cast<std::ptrdiff_t>(slots.size());
   const int k = std::max(params_.k_neighbours, 1);
@@ -183,9 +185,13 @@ IncrementalCutMap::compute(LocalMap& map,
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::uint32_t s = slots[i];
     TargetPoint& tp = map.target(slot_ref_[s]);
-    if (found[i] >= params_.min_neighbours)
+    if (found[i] >= params_.min_neighbours) {
+      orientAsBefore(g[i],
+                     tp,
+                     (*cloud_)[s].getVector3fMap(),
+                     viewpoints ? (*viewpoints)[i] : viewpoint);
       tp.setGaussian(g[i], g[i].valid && found[i] >= k);
-    else
+    } else
       tp.setGaussian(PointGaussian(), false);
     (*gaussians_)[s] = tp.gaussian();
     if (complete(map, (*cloud_)[s].getVector3fMap()))
@@ -238,7 +244,7 @@ IncrementalCutMap::follow(LocalMap& map, const Eigen::Vector3d& sensor)
     }
     std::sort(todo.begin(), todo.end());
     todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
-    compute(map, todo, nullptr);
+    compute(map, todo, nullptr, sensor.cast<float>());
   }
   updateScale(sensor);
   return changes;
@@ -250,6 +256,7 @@ IncrementalCutMap::addInserted(LocalMap& map, const Eigen::Vector3d& sensor)
   slot_of_.resize(map.targetSize(), kNoSlot);
   for (const TargetRef ref : map.newTargets()) {
     pending_.push_back(ref);
+    pending_sensors_.push_back(sensor.cast<float>());
     slot_of_[ref] = kPending;
   }
   ++scans_pending_;
@@ -274,6 +281,8 @@ IncrementalCutMap::publish(LocalMap& map, const Eigen::Vector3d& sensor)
   scans_pending_ = 0;
   std::vector<TargetRef> news;
   news.swap(pending_);
+  std::vector<Eigen::Vector3f> news_sensors;
+  news_sensors.swap(pending_sensors_);
   for (const TargetRef ref : news)
     slot_of_[ref] = kNoSlot;
   const TargetTiles& tiles = map.tiles();
@@ -281,8 +290,11 @@ IncrementalCutMap::publish(LocalMap& map, const Eigen::Vector3d& sensor)
   loaded_.resize(tiles.tileCount(), 0);
   published_tiles_ = loaded_.size();
   std::vector<std::uint32_t> added;
+  std::vector<Eigen::Vector3f> added_sensors;
   added.reserve(news.size());
-  for (const TargetRef ref : news) {
+  added_sensors.reserve(news.size());
+  for (std::size_t n = 0; n < news.size(); ++n) {
+    const TargetRef ref = news[n];
     const Eigen::Vector3f& p = map.targetPosition(ref);
     const std::uint32_t t = tiles.tileAt(p);
     if (!loaded_[t]) {
@@ -296,9 +308,10 @@ IncrementalCutMap::publish(LocalMap& map, const Eigen::Vector3d& sensor)
       loaded_list_.push_back(t);
     }
     added.push_back(addSlot(ref, p));
+    added_sensors.push_back(news_sensors[n]);
   }
   std::vector<std::uint32_t> neighbours;
-  compute(map, added, &neighbours);
+  compute(map, added, &neighbours, sensor.cast<float>(), &added_sensors);
   // Older non-final Gaussians that a new point joined the neighbourhood of.
   const int k = std::max(params_.k_neighbours, 1);
   if (++epoch_ == 0) { // wrapped: forget every old mark
@@ -327,7 +340,7 @@ IncrementalCutMap::publish(LocalMap& map, const Eigen::Vector3d& sensor)
       } else
         tp.computed_count_ = packCount(from, gained);
     }
-  compute(map, redo, nullptr);
+  compute(map, redo, nullptr, sensor.cast<float>());
 }
 
 void
@@ -360,7 +373,7 @@ IncrementalCutMap::memoryBytes() const
          + (slot_ref_.capacity() + free_.capacity() + fresh_.capacity()
             + loaded_list_.capacity() + incomplete_.capacity() + pending_.capacity())
                * sizeof(std::uint32_t)
-         + loaded_.capacity();
+         + pending_sensors_.capacity() * sizeof(Eigen::Vector3f) + loaded_.capacity();
 }
 
 } // namespace mapper

@@ -70,6 +70,7 @@ Mapper::Mapper(const MapperConfig& config, const io::Extrinsics& extrinsics)
   icp_->setGaussianEstimationParams(map_->gaussianParams());
   icp_->setParallelism(config_.parallelism);
   icp_->setStopWhenObjectiveRises(icp.stop_when_objective_rises);
+  icp_->setRejectBackFaces(icp.reject_back_faces);
   icp_->setWeighting(icp.weighting);
   icp_->setInformationWeighting(icp.information);
 }
@@ -171,6 +172,10 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   const Penalties penalties = penaltiesFor(prior);
   report.penalties = penalties.size();
   icp_->setPenalties(penalties);
+  // The scan is in its sensor's frame (the back-face test's viewpoint), whatever
+  // VIEWPOINT its file carried.
+  scan->sensor_origin_.setZero();
+  scan->sensor_orientation_.setIdentity();
   icp_->setInputSource(scan);
   pcl::PointCloud<pcl::PointXYZ> aligned;
   const int verbosity_was = static_cast<int>(pcl::console::getVerbosityLevel());
@@ -184,6 +189,7 @@ Mapper::registerScan(const pcl::PointCloud<pcl::PointXYZ>::Ptr& scan,
   report.icp_iterations = static_cast<int>(trace.size());
   if (!trace.empty()) {
     report.correspondences = trace.back().correspondences;
+    report.back_faces = trace.back().back_faces;
     const double s = icp_->getScale();
     report.scale = s;
     if (s > 0.0 && trace.back().point_cost >= 0.0)

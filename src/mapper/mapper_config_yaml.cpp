@@ -108,6 +108,8 @@ fieldList()
         value([](auto& c) -> auto& { return c.icp.rotation_epsilon; }));
     add("icp.stop_when_objective_rises",
         value([](auto& c) -> auto& { return c.icp.stop_when_objective_rises; }));
+    add("icp.reject_back_faces",
+        value([](auto& c) -> auto& { return c.icp.reject_back_faces; }));
     add("icp.cost_mode",
         named(
             [](auto& c) -> auto& { return c.icp.cost_mode; },

@@ -78,23 +78,35 @@ RunSummary::text() const
 std::string
 scansCsv(const Mapper& mapper)
 {
-  io::CsvTable table({"index",           "stamp",
-                      "points_in_scan",  "points_in_cut_map",
-                      "map_size",        "points_inserted",
-                      "icp_iterations",  "correspondences",
-                      "residual_m",      "scale_per_m2",
-                      "penalties",       "cut_map_rebuilt",
-                      "time_predict_ms", "time_register_ms",
-                      "time_update_ms",  "time_total_ms",
-                      "cpu_ms",          "fallback",
-                      "skipped",         "translation_source",
-                      "rotation_source", "accel_sigma",
+  io::CsvTable table({"index",
+                      "stamp",
+                      "points_in_scan",
+                      "points_in_cut_map",
+                      "map_size",
+                      "points_inserted",
+                      "icp_iterations",
+                      "correspondences",
+                      "back_faces",
+                      "residual_m",
+                      "scale_per_m2",
+                      "penalties",
+                      "cut_map_rebuilt",
+                      "time_predict_ms",
+                      "time_register_ms",
+                      "time_update_ms",
+                      "time_total_ms",
+                      "cpu_ms",
+                      "fallback",
+                      "skipped",
+                      "translation_source",
+                      "rotation_source",
+                      "accel_sigma",
                       "reason"});
   for (const ScanReport& r : mapper.reports())
     table.row() << r.index << io::CsvTable::digits(r.stamp, 15) << r.points_in_scan
                 << r.points_in_cut_map << r.map_size << r.points_inserted
-                << r.icp_iterations << r.correspondences << r.residual << r.scale
-                << r.penalties << r.cut_map_rebuilt << r.time_predict_ms
+                << r.icp_iterations << r.correspondences << r.back_faces << r.residual
+                << r.scale << r.penalties << r.cut_map_rebuilt << r.time_predict_ms
                 << r.time_register_ms << r.time_update_ms << totalMs(r) << r.cpu_ms
                 << r.fallback << r.skipped << r.translation_source << r.rotation_source
                 << r.accel_sigma << r.fallback_reason;

@@ -56,5 +56,17 @@ TargetPoint::normal() const
   return n.z() < 0.f ? Eigen::Vector3f(-n) : n;
 }
 
+void
+orientAsBefore(PointGaussian& g,
+               const TargetPoint& tp,
+               const Eigen::Vector3f& p,
+               const Eigen::Vector3f& viewpoint)
+{
+  if (tp.valid())
+    orientLike(g, tp.gaussian().eigenvectors.col(0));
+  else
+    orientTowards(g, p, viewpoint);
+}
+
 } // namespace mapper
 } // namespace pcl_penalty_icp

@@ -62,6 +62,23 @@ gaussianFromNormal(const Eigen::Vector3f& normal,
   return g;
 }
 
+void
+orientTowards(PointGaussian& g,
+              const Eigen::Vector3f& p,
+              const Eigen::Vector3f& viewpoint)
+{
+  orientLike(g, viewpoint - p);
+}
+
+void
+orientLike(PointGaussian& g, const Eigen::Vector3f& normal)
+{
+  if (g.valid && g.eigenvectors.col(0).dot(normal) < 0.f) {
+    g.eigenvectors.col(0) = -g.eigenvectors.col(0);
+    g.eigenvectors.col(1) = -g.eigenvectors.col(1); // a half turn about n3
+  }
+}
+
 double
 medianSmallestEigenvalue(const PointGaussians& gaussians)
 {

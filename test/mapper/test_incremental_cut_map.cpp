@@ -181,6 +181,47 @@ TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
   }
 }
 
+TEST(IncrementalCutMap, NormalsFaceTheSensorThatInsertedTheirPoint)
+{
+  mp::MapperConfig c = smallConfig();
+  c.map_index.rebuild_max_scans = 1; // every insertion is published at once
+  mp::LocalMap map(c.map, c.parallelism);
+  mp::IncrementalCutMap cut(
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
+  // Seen from below first (every second row: not final), then from above (the rest):
+  // the old points keep the side they were seen from when recomputed, the new ones
+  // face the sensor that inserted them.
+  const Eigen::Vector3d below(0, 0, -2), above(0, 0, 2);
+  cut.follow(map, below);
+  map.insert(patch(-4.f, 4.f, -4.f, 4.f, 0.6f));
+  cut.addInserted(map, below);
+  const std::size_t first = map.targetSize();
+  std::vector<char> seen_below(first, 0); // a valid Gaussian after the first scan
+  for (mp::TargetRef t = 0; t < first; ++t) {
+    seen_below[t] = map.target(t).valid();
+    if (seen_below[t]) {
+      EXPECT_LT(map.target(t).gaussian().eigenvectors(2, 0), -0.99f) << "target " << t;
+    }
+  }
+  cut.follow(map, above);
+  map.insert(patch(-4.f, 4.f, -4.f, 4.f));
+  cut.addInserted(map, above);
+  std::size_t recomputed = 0;
+  for (mp::TargetRef t = 0; t < map.targetSize(); ++t) {
+    const mp::TargetPoint& tp = map.target(t);
+    if (!tp.valid())
+      continue;
+    const float nz = tp.gaussian().eigenvectors(2, 0);
+    if (t < first && seen_below[t]) {
+      EXPECT_LT(nz, -0.99f) << "target " << t;
+      recomputed += tp.final();
+    } else // new, or first valid now: faces the sensor that sees it now
+      EXPECT_GT(nz, 0.99f) << "target " << t;
+    EXPECT_GT(tp.normal().z(), 0.99f); // the output normal still points up
+  }
+  EXPECT_GT(recomputed, first / 4);
+}
+
 TEST(IncrementalCutMap, TilesFollowTheSensorAndComeBackUnchanged)
 {
   const mp::MapperConfig c = smallConfig();

@@ -283,6 +283,7 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
   c.icp.translation_epsilon = 2e-4;
   c.icp.rotation_epsilon = 3e-4;
   c.icp.stop_when_objective_rises = true;
+  c.icp.reject_back_faces = false; // not the default
   c.icp.cost_mode = ppi::CostMode::PointToGaussian;
   c.icp.scale = 123.456;
   c.icp.robust_kernel = {ppi::RobustKernelType::Cauchy, 1.0 / 3.0};
@@ -322,6 +323,7 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
   EXPECT_EQ(r.map_index.type, mp::MapIndex::Rebuild);
   EXPECT_EQ(r.map_index.rebuild_max_scans, 7);
   EXPECT_TRUE(r.icp.stop_when_objective_rises);
+  EXPECT_FALSE(r.icp.reject_back_faces);
   EXPECT_EQ(r.icp.cost_mode, ppi::CostMode::PointToGaussian);
   EXPECT_EQ(r.icp.robust_kernel.scale, 1.0 / 3.0);
   EXPECT_EQ(r.prior.map_anchor_distance, -1.0);

@@ -202,6 +202,30 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::configureEstimat
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
+std::size_t
+PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::rejectBackFaces(
+    const PointCloudSource& source, pcl::Correspondences& correspondences) const
+{
+  if (!target_gaussians_)
+    return 0;
+  // sensor_origin_ is a position whose w PCL leaves at 0: moved as a point.
+  const Eigen::Matrix4f T = final_transformation_.template cast<float>();
+  const Eigen::Vector3f sensor
+      = T.template topLeftCorner<3, 3>() * input_->sensor_origin_.template head<3>()
+        + T.template topRightCorner<3, 1>();
+  std::size_t kept = 0;
+  for (const pcl::Correspondence& c : correspondences) {
+    const PointGaussian& g = (*target_gaussians_)[c.index_match];
+    const Eigen::Vector3f ray = source[c.index_query].getVector3fMap() - sensor;
+    if (!g.valid || !(g.eigenvectors.col(0).dot(ray) > 0.f))
+      correspondences[kept++] = c;
+  }
+  const std::size_t dropped = correspondences.size() - kept;
+  correspondences.resize(kept);
+  return dropped;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
 void
 PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::fail(
     PointCloudSource& output, const Matrix4& guess, const char* why)
@@ -300,6 +324,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     convergence_criteria_->setRotationThreshold(1.0 - transformation_epsilon_);
 
   // 1. correspondences on the transformed source, 2. rejectors, chained
+  std::size_t back_faces = 0; // of the last match()
   const auto match = [&] {
     pcl::PCLPointCloud2::Ptr input_transformed_blob;
     if (need_source_blob_) {
@@ -316,6 +341,9 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     else
       correspondence_estimation_->determineCorrespondences(*correspondences_,
                                                            corr_dist_threshold_);
+    back_faces = reject_back_faces_
+                     ? rejectBackFaces(*input_transformed, *correspondences_)
+                     : 0;
 
     pcl::CorrespondencesPtr temp;
     if (!correspondence_rejectors_.empty())
@@ -368,6 +396,7 @@ PenaltyIterativeClosestPoint<PointSource, PointTarget, Scalar>::computeTransform
     IterationRecord rec;
     rec.iteration = nr_iterations_;
     rec.correspondences = correspondences_->size();
+    rec.back_faces = back_faces;
     if (transformation_estimation_ == estimator_) {
       const EstimateDiagnostics& d = estimator_->getLastDiagnostics();
       rec.cost = d.cost;

@@ -74,6 +74,7 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
     graph->reach.assign(cloud.size(), 0.0f);
   }
   const std::ptrdiff_t block = 128;
+  const Eigen::Vector3f viewpoint = cloud.sensor_origin_.template head<3>();
   const bool parallel
       = static_cast<std::size_t>(n) >= parallelism.min_points_for_threads_gaussians;
   OmpExceptionGuard guard;
@@ -110,8 +111,10 @@ computePointGaussians(const pcl::PointCloud<PointT>& cloud,
             graph->reach[row[r]] = found < k ? std::numeric_limits<float>::infinity()
                                              : std::sqrt(d2[r * k + k - 1]);
           }
-          out[row[r]] = detail::gaussianFromNeighbours(
+          PointGaussian& g = out[row[r]];
+          g = detail::gaussianFromNeighbours(
               cloud, cloud[row[r]], row_nn, d2.data() + r * k, found, params);
+          orientTowards(g, cloud[row[r]].getVector3fMap(), viewpoint);
         }
       });
     }

@@ -39,7 +39,9 @@ public:
   /** \brief Refreshes the Gaussians of target points `refs` (positions `cloud`,
    * kd-tree `tree` on it, gathered within `radius` of `centre`, radius <= 0: the whole
    * map) in `targets` following the policy, and fills `out` with the stored Gaussian
-   * of each ref. `xyz` are the map points (TargetPoint::point() indexes them). */
+   * of each ref. `xyz` are the map points (TargetPoint::point() indexes them). A
+   * recomputed Gaussian keeps the side its normal faced; a first one faces `centre`
+   * (the sensor), see orientAsBefore. */
   void refresh(const pcl::PointCloud<pcl::PointXYZ>& cloud,
                const CutMapTree& tree,
                const std::vector<TargetRef>& refs,

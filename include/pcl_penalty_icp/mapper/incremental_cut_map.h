@@ -131,10 +131,14 @@ private:
    */
   bool complete(const LocalMap& map, const Eigen::Vector3f& p) const;
   /** \brief (Re)computes the Gaussians of `slots`; with `neighbours`, also returns
-   * each one's neighbour slots (k per slot, kNoSlot past those found). */
+   * each one's neighbour slots (k per slot, kNoSlot past those found). A first
+   * Gaussian's normal faces its slot's entry of `viewpoints` (given) or `viewpoint`,
+   * a recomputed one keeps its side (orientAsBefore). */
   void compute(LocalMap& map,
                const std::vector<std::uint32_t>& slots,
-               std::vector<std::uint32_t>* neighbours);
+               std::vector<std::uint32_t>* neighbours,
+               const Eigen::Vector3f& viewpoint,
+               const std::vector<Eigen::Vector3f>* viewpoints = nullptr);
   /** \brief Files the pending registration points and updates the Gaussians. */
   void publish(LocalMap& map, const Eigen::Vector3d& sensor);
   void updateScale(const Eigen::Vector3d& sensor);
@@ -165,6 +169,7 @@ private:
   std::vector<std::uint32_t> fresh_;      ///< per slot: epoch_ when filed last insert
   std::uint32_t epoch_ = 0;
   std::vector<TargetRef> pending_; ///< inserted since the last publication
+  std::vector<Eigen::Vector3f> pending_sensors_; ///< the sensor that inserted each
   int scans_pending_ = 0;
   std::size_t published_tiles_ = 0; ///< the map's tiles at the last publication
   Eigen::Vector3d publish_centre_ = Eigen::Vector3d::Zero();

@@ -46,6 +46,8 @@ struct ScanReport
   std::size_t map_size = 0;          ///< map points after the update
   int icp_iterations = 0;
   std::size_t correspondences = 0;
+  std::size_t back_faces
+      = 0;               ///< correspondences dropped as back faces (last iteration)
   double residual = 0.0; ///< m, RMS point-to-plane distance at the last iteration
   double scale = 0.0;    ///< s of eq. 7 used for this scan (m^-2)
   std::size_t penalties = 0;

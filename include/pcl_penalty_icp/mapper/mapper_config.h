@@ -183,6 +183,11 @@ struct IcpConfig
   /// rule ended ICP after 2-3 iterations, and the constant-velocity prior then ran
   /// 4 m away (test_map_anchor).
   bool stop_when_objective_rises = false;
+  /// PenaltyIterativeClosestPoint::setRejectBackFaces: a scan point that sees a map
+  /// surface from behind (the far side of a trunk, a car or a wall passed, matched to
+  /// its near side within the correspondence distance) is not matched. Each map
+  /// point's normal faces the sensor that inserted it.
+  bool reject_back_faces = true;
   CostMode cost_mode = CostMode::PointToPlane; ///< eq. 7 (the paper's implementation)
   double scale = 0.0; ///< s of eq. 7 (m^-2); 0: 1 / plane variance of the cut map
   /// Cauchy (Babin, Giguere, Pomerleau, ICRA 2019), widened while the residuals'

@@ -72,5 +72,13 @@ struct TargetPoint
   float eigenvalues_[3] = {0.f, 0.f, 0.f};    ///< 0: no valid Gaussian
 };
 
+/** \brief Orients a (re)computed Gaussian `g` of target point `tp` at `p`: like the
+ * one `tp` stores, when it stores a valid one (the side the point was first seen
+ * from), else towards `viewpoint` (the sensor that sees it now). */
+void orientAsBefore(PointGaussian& g,
+                    const TargetPoint& tp,
+                    const Eigen::Vector3f& p,
+                    const Eigen::Vector3f& viewpoint);
+
 } // namespace mapper
 } // namespace pcl_penalty_icp
