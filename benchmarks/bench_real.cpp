@@ -101,10 +101,18 @@ judgeTrajectory(const std::vector<ppi::io::StampedPose>& est,
   row.rpe10 = ppi::eval::relativePoseError(est, gt, 10.0).rmse_translation;
   row.gap = ppi::eval::loopClosureGap(est, gt);
   const auto dist = ppi::eval::travelledDistance(gt);
-  ppi::io::CsvTable e({"stamp", "distance", "position_error"}, 12);
-  for (const auto& [ie, ig] : ppi::eval::associateByStamp(est, gt))
-    e.row() << est[ie].stamp << dist[ig]
-            << (est[ie].pose.translation() - gt[ig].pose.translation()).norm();
+  // The error split as the ATE's: along `up` (the height a 2D ground truth does not
+  // measure) and across it.
+  const Eigen::Vector3d u = up.normalized();
+  ppi::io::CsvTable e(
+      {"stamp", "distance", "position_error", "horizontal_error", "vertical_error"},
+      12);
+  for (const auto& [ie, ig] : ppi::eval::associateByStamp(est, gt)) {
+    const Eigen::Vector3d d = est[ie].pose.translation() - gt[ig].pose.translation();
+    const double along = d.dot(u);
+    e.row() << est[ie].stamp << dist[ig] << d.norm() << (d - along * u).norm()
+            << std::abs(along);
+  }
   e.save(run_dir + "/errors.csv");
 }
 

@@ -17,7 +17,9 @@ and writes into --out (default: <paper>/plots):
                              (penalty) and without it (penalty-nocut), when present
   basin_<dataset>.png        robustness basin: success rate per method over the grid
   real_<seq>_<grade>.png     bench_real: top view of the modes over ground truth and the
-                             position error over the travelled distance, per grade
+                             horizontal and vertical position error over the travelled
+                             distance (split along the normal of the ground truth's
+                             plane, as bench_real's ATE), per grade
   report.md                  the bench_paper table and links to the images
 
 Debian: apt-get install -y python3-matplotlib; run with /usr/bin/python3.
@@ -314,7 +316,10 @@ def plot_basin(basin_csv, out_dir):
 
 
 def plot_real(real_dir, out_dir):
-    """One figure per sequence with ground truth and grade: top view, error over distance."""
+    """One figure per sequence with ground truth and grade: top view, then the position
+    error over distance split as bench_real's ATE (horizontal: across the ground
+    truth's plane normal; vertical: along it, which a 2D ground truth such as
+    nuScenes' does not measure), or the whole error for older errors.csv files."""
     images = []
     for seq in sorted(os.listdir(real_dir)):
         seq_dir = os.path.join(real_dir, seq)
@@ -326,7 +331,8 @@ def plot_real(real_dir, out_dir):
                       if os.path.exists(os.path.join(seq_dir, d, "trajectory.tum")))
         grades = list(dict.fromkeys(r.split("_", 1)[0] for r in runs))
         for grade in grades:
-            fig, (top, err) = plt.subplots(1, 2, figsize=(13, 5.5))
+            fig, (top, err, vert) = plt.subplots(1, 3, figsize=(18, 5.5))
+            split = False
             top.plot(gx, gy, color=COLOURS["ground truth"], lw=2, label="ground truth")
             for run in runs:
                 g, mode = run.split("_", 1)
@@ -337,18 +343,32 @@ def plot_real(real_dir, out_dir):
                 errors = os.path.join(seq_dir, run, "errors.csv")
                 if os.path.exists(errors):
                     rows = read_csv(errors)
-                    err.plot(column(rows, "distance"), column(rows, "position_error"),
+                    split = bool(rows) and "horizontal_error" in rows[0]
+                    d = column(rows, "distance")
+                    err.plot(d, column(rows, "horizontal_error" if split
+                                       else "position_error"),
                              color=COLOURS.get(mode), label=mode)
+                    if split:
+                        vert.plot(d, column(rows, "vertical_error"),
+                                  color=COLOURS.get(mode), label=mode)
             top.set_aspect("equal", adjustable="datalim")
             top.set_xlabel("x (m)")
             top.set_ylabel("y (m)")
             top.set_title(f"{seq[5:]}, {grade}: top view")
             top.legend(fontsize=8)
-            err.set_xlabel("distance along the ground truth (m)")
-            err.set_ylabel("position error (m)")
-            err.set_title("position error over distance")
-            err.grid(alpha=0.3)
-            err.legend(fontsize=8)
+            for ax in (err, vert):
+                ax.set_xlabel("distance along the ground truth (m)")
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=8)
+            if split:
+                err.set_ylabel("horizontal position error (m)")
+                err.set_title("horizontal error (across the ground truth's plane normal)")
+                vert.set_ylabel("vertical position error (m)")
+                vert.set_title("vertical error (a 2D ground truth has no height)")
+            else:
+                err.set_ylabel("position error (m)")
+                err.set_title("position error over distance")
+                vert.set_visible(False)
             fig.tight_layout()
             path = os.path.join(out_dir, f"{seq}_{grade}.png")
             fig.savefig(path, dpi=110)

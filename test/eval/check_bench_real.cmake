@@ -1,7 +1,7 @@
 # Runs bench_real on a subset (first 6 scans, rtk, baseline + penalty) and checks its CSV:
 # a header, the ground-truth row, one row per mode and the KITTI-360 row, each with
 # every column, finite trajectory figures on nuScenes, a finite plane sigma and step
-# elevation.
+# elevation; and the penalty run's errors.csv with its horizontal and vertical split.
 # Called by the bench_real_subset test.
 file(REMOVE_RECURSE ${OUT})
 execute_process(
@@ -52,4 +52,16 @@ foreach(line IN LISTS lines)
     message(FATAL_ERROR "'${line}': ATE '${ate}' is not a number")
   endif()
 endforeach()
+# The per-pose errors the plots read, split as the ATE.
+set(errors ${OUT}/real_nuscenes/rtk_penalty/errors.csv)
+if(NOT EXISTS ${errors})
+  message(FATAL_ERROR "no ${errors}")
+endif()
+file(STRINGS ${errors} error_lines)
+list(LENGTH error_lines n_errors)
+list(GET error_lines 0 error_header)
+if(NOT error_header STREQUAL "stamp,distance,position_error,horizontal_error,vertical_error"
+   OR n_errors LESS 2)
+  message(FATAL_ERROR "${errors}: header '${error_header}', ${n_errors} lines")
+endif()
 message(STATUS "bench_real_subset: ${n} lines, ${n_cols} columns each")
