@@ -45,7 +45,7 @@ TargetPoint::gaussian() const
 }
 
 Eigen::Vector3f
-TargetPoint::normal() const
+TargetPoint::sidedNormal() const
 {
   // First column of the rotation matrix of q = (x, y, z, w).
   Eigen::Quaternionf q(quaternion_[3], quaternion_[0], quaternion_[1], quaternion_[2]);
@@ -53,6 +53,13 @@ TargetPoint::normal() const
   Eigen::Vector3f n(1.f - 2.f * (q.y() * q.y() + q.z() * q.z()),
                     2.f * (q.x() * q.y() + q.z() * q.w()),
                     2.f * (q.x() * q.z() - q.y() * q.w()));
+  return n;
+}
+
+Eigen::Vector3f
+TargetPoint::normal() const
+{
+  const Eigen::Vector3f n = sidedNormal();
   return n.z() < 0.f ? Eigen::Vector3f(-n) : n;
 }
 
@@ -63,7 +70,7 @@ orientAsBefore(PointGaussian& g,
                const Eigen::Vector3f& viewpoint)
 {
   if (tp.valid())
-    orientLike(g, tp.gaussian().eigenvectors.col(0));
+    orientLike(g, tp.sidedNormal());
   else
     orientTowards(g, p, viewpoint);
 }

@@ -77,6 +77,19 @@ fromScratch(const mp::LocalMap& map, mp::TargetRef ref, const mp::MapperConfig& 
   return ppi::gaussianFromCovariance(cov, paramsOf(c));
 }
 
+// A map and its incremental cut map that publishes every insertion at once.
+struct PublishingAtOnce
+{
+  mp::MapperConfig c = [] {
+    mp::MapperConfig config = smallConfig();
+    config.map_index.rebuild_max_scans = 1;
+    return config;
+  }();
+  mp::LocalMap map{c.map, c.parallelism};
+  mp::IncrementalCutMap cut{
+      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c)};
+};
+
 // Every live slot is filed in the grid at its point; free slots hold no Gaussian.
 std::size_t
 checkSlots(const mp::IncrementalCutMap& cut)
@@ -150,11 +163,10 @@ TEST(IncrementalCutMap, GaussiansAtInsertionMatchFromScratch)
 
 TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
 {
-  mp::MapperConfig c = smallConfig();
-  c.map_index.rebuild_max_scans = 1; // every insertion is published at once
-  mp::LocalMap map(c.map, c.parallelism);
-  mp::IncrementalCutMap cut(
-      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
+  PublishingAtOnce f;
+  const mp::MapperConfig& c = f.c;
+  mp::LocalMap& map = f.map;
+  mp::IncrementalCutMap& cut = f.cut;
   const Eigen::Vector3d sensor(0, 0, 0);
   cut.follow(map, sensor);
   // Every second row first: 6-11 neighbours within 1 m, not final (k = 12).
@@ -183,11 +195,9 @@ TEST(IncrementalCutMap, SparseGaussiansAreRecomputedWhenTheirNeighbourhoodFills)
 
 TEST(IncrementalCutMap, NormalsFaceTheSensorThatInsertedTheirPoint)
 {
-  mp::MapperConfig c = smallConfig();
-  c.map_index.rebuild_max_scans = 1; // every insertion is published at once
-  mp::LocalMap map(c.map, c.parallelism);
-  mp::IncrementalCutMap cut(
-      c.map, c.map_index, c.icp, c.fallback, c.parallelism, paramsOf(c));
+  PublishingAtOnce f;
+  mp::LocalMap& map = f.map;
+  mp::IncrementalCutMap& cut = f.cut;
   // Seen from below first (every second row: not final), then from above (the rest):
   // the old points keep the side they were seen from when recomputed, the new ones
   // face the sensor that inserted them.

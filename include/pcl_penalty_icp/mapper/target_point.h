@@ -53,6 +53,9 @@ struct TargetPoint
   /** \brief The stored Gaussian (eigenvectors re-orthonormalised from the quaternion;
    * invalid when none is stored). */
   PointGaussian gaussian() const;
+  /** \brief The surface normal n1 as stored: facing the side its point was seen from
+   * (orientAsBefore). */
+  Eigen::Vector3f sidedNormal() const;
   /** \brief The surface normal n1, oriented upwards (z >= 0). */
   Eigen::Vector3f normal() const;
   /** \brief l1 / (l1 + l2 + l3). */
