@@ -341,4 +341,18 @@ TEST(MapperConfig, NestedRoundTripKeepsEveryField)
             mp::toYaml(mp::MapperConfig()));
 }
 
+// The configuration the README offers for forests of thin trunks loads, passes the
+// checks and changes only the registration points' spacing.
+TEST(MapperConfig, ShippedThinTrunksConfigChangesOnlyTheSpacing)
+{
+  const std::string path
+      = std::string(PPI_SOURCE_DIR) + "/examples/config/thin_trunks.yaml";
+  ASSERT_TRUE(fs::exists(path)) << path;
+  mp::MapperConfig c = mp::loadMapperConfigYaml(path);
+  EXPECT_NO_THROW(c.validate());
+  EXPECT_EQ(c.map.target_leaf, 0.15);
+  c.map.target_leaf = mp::MapperConfig().map.target_leaf;
+  EXPECT_EQ(mp::toYaml(c), mp::toYaml(mp::MapperConfig()));
+}
+
 } // namespace
